@@ -1,0 +1,3 @@
+from waiter_cli.cli import main
+
+main()

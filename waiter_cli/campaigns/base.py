@@ -1,0 +1,92 @@
+"""What a campaign kind is: how to run one trial, and how to tabulate and plot its rows.
+
+The runner knows nothing of robots; it calls these hooks. A kind module creates one
+``CampaignKind`` instance named ``KIND`` and is listed in ``registry.py``.
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel
+
+from waiter_cli.config.resolve import Resolved
+
+STATUSES = ("pass", "fail", "error")
+
+
+@dataclass
+class TrialContext:
+    """One trial's identity and its random streams; everything random flows from here."""
+
+    trial: int
+    seed: int
+    resolved: Resolved
+    gui: bool = False
+
+    @property
+    def params(self) -> BaseModel:
+        return self.resolved.params
+
+    def rng(self, stream: str) -> np.random.Generator:
+        """An independent generator per named noise source (camera, lidar, placement, ...):
+        SeedSequence([campaign seed, trial, crc32(stream)]), so adding a source shifts no other."""
+        return np.random.default_rng(np.random.SeedSequence([self.seed, self.trial, zlib.crc32(stream.encode())]))
+
+    def stream_seed(self, stream: str) -> int:
+        """A 31-bit integer seed for libraries that take one (e.g. OMPL)."""
+        return int(self.rng(stream).integers(1, 2**31 - 1))
+
+
+@dataclass
+class TrialResult:
+    status: str
+    metrics: dict[str, Any] = field(default_factory=dict)
+    failure_stage: str = ""
+    failure_reason: str = ""
+    artifacts: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES}, got {self.status!r}")
+
+
+class CampaignKind:
+    """Base class of campaign kinds; override the hooks."""
+
+    name: str = ""
+    description: str = ""
+    profiles: tuple[str, ...] = ("default",)
+    default_profile: str = "default"
+    fresh_process: bool = False  # True: one process per trial (e.g. OMPL's global RNG)
+    params_model: type[BaseModel] | None = None
+
+    def make_params(self, profile: str, overrides: dict[str, Any]) -> BaseModel:
+        if self.params_model is None:
+            raise NotImplementedError
+        return self.params_model.model_validate(overrides)
+
+    def run_trial(self, ctx: TrialContext) -> TrialResult:
+        raise NotImplementedError
+
+    def tables(self, rows: list[dict], resolved: dict) -> str:
+        """The thesis-style table(s) as Markdown."""
+        return generic_table(rows)
+
+    def plots(self, rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
+        return []
+
+    def summary(self, rows: list[dict]) -> dict[str, Any]:
+        return {}
+
+
+def generic_table(rows: list[dict]) -> str:
+    n = len(rows)
+    counts = {s: sum(r["status"] == s for r in rows) for s in STATUSES}
+    lines = ["| trials | pass | fail | error |", "|---:|---:|---:|---:|",
+             f"| {n} | {counts['pass']} | {counts['fail']} | {counts['error']} |"]
+    return "\n".join(lines) + "\n"

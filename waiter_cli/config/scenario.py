@@ -1,0 +1,120 @@
+"""The scenario: which world, where the robot and the tray start, and the sensors' noise.
+
+``scenarios/cafe.yaml`` is written once; variants say ``extends: cafe`` and override a
+few keys (mappings merge key by key, anything else replaces).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from waiter_cli.config.world import Strict
+
+
+class Pose2D(Strict):
+    x: float
+    y: float
+    yaw: float = 0.0
+
+
+class Jitter(Strict):
+    """Uniform random offsets drawn per trial: x, y in [-xy, xy] m, yaw in [-yaw_deg, yaw_deg]."""
+
+    xy: float = Field(0.0, ge=0)
+    yaw_deg: float = Field(0.0, ge=0)
+
+
+class PTU(Strict):
+    pan: float = 0.0
+    tilt: float = 0.0
+
+
+class RobotSetup(Strict):
+    model: str = "phoebe"
+    start: Pose2D = Pose2D(x=2.0, y=5.38, yaw=math.pi / 2)
+    start_jitter: Jitter = Jitter()
+    ptu: PTU = PTU()
+
+
+class TraySetup(Strict):
+    model: str = "tray1"
+    table: str = Field("tray_table", description="name of the world table or box the tray stands on")
+    pose: Pose2D = Pose2D(x=2.0, y=5.95, yaw=0.0)
+    jitter: Jitter = Jitter()
+
+
+class DepthNoise(Strict):
+    """Axial depth noise sigma(z) = sigma0 + k * (z - z0)^2 along the ray (Kinect/Xtion class),
+    plus optional disparity quantisation of the given step (m at 1 m depth, scaling with z^2)."""
+
+    model: Literal["none", "axial_quadratic"] = "axial_quadratic"
+    sigma0: float = Field(0.0012, ge=0)
+    k: float = Field(0.0019, ge=0)
+    z0: float = 0.4
+    quantisation: float = Field(0.0, ge=0)
+
+
+class CameraSetup(Strict):
+    width: int = Field(640, ge=16, le=4096)
+    height: int = Field(480, ge=12, le=4096)
+    hfov: float = Field(1.01229, gt=0, lt=math.pi)
+    near: float = Field(0.08, gt=0)
+    far: float = Field(5.0, gt=0)
+    noise: DepthNoise = DepthNoise()
+
+    @model_validator(mode="after")
+    def _clip(self):
+        if self.near >= self.far:
+            raise ValueError("near must be smaller than far")
+        return self
+
+
+class RangeNoise(Strict):
+    model: Literal["none", "gaussian"] = "gaussian"
+    sigma: float = Field(0.01, ge=0, description="m; the datasheet's +-40 mm accuracy is about 3-4 sigma")
+
+
+class LidarSetup(Strict):
+    beams: int = Field(1081, ge=3)
+    fov_deg: float = Field(270.0, gt=0, le=360)
+    range_min: float = Field(0.05, gt=0)
+    range_max: float = Field(30.0, gt=0)
+    period_s: float = Field(0.025, gt=0)
+    noise: RangeNoise = RangeNoise()
+
+    @model_validator(mode="after")
+    def _ranges(self):
+        if self.range_min >= self.range_max:
+            raise ValueError("range_min must be smaller than range_max")
+        return self
+
+
+class OdometryNoise(Strict):
+    """Each wheel's measured rotation is scaled by (1 + e), e ~ N(0, slip_sigma) per step."""
+
+    slip_sigma: float = Field(0.01, ge=0)
+
+
+class Sensors(Strict):
+    camera: CameraSetup = CameraSetup()
+    lidar: LidarSetup = LidarSetup()
+    odometry: OdometryNoise = OdometryNoise()
+
+
+class Physics(Strict):
+    timestep: float = Field(1.0 / 240.0, gt=0, le=0.05)
+    settle_s: float = Field(0.5, ge=0, description="simulated time to let the scene settle before a trial")
+
+
+class Scenario(Strict):
+    name: str
+    description: str = ""
+    extends: str | None = None
+    world: str = "cafe"
+    robot: RobotSetup = RobotSetup()
+    tray: TraySetup | None = TraySetup()
+    sensors: Sensors = Sensors()
+    physics: Physics = Physics()

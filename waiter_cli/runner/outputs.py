@@ -1,0 +1,75 @@
+"""trials.csv, summary.json, table.md and plots/, (re)written from the rows at the end."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from waiter_cli.runner.worker import BASE_COLUMNS
+
+
+def columns(rows: list[dict]) -> list[str]:
+    cols = list(BASE_COLUMNS)
+    for r in rows:
+        for k in r:
+            if k not in cols:
+                cols.append(k)
+    return cols
+
+
+def write_csv(path: Path, rows: list[dict]) -> None:
+    import pandas as pd
+
+    df = pd.DataFrame(sorted(rows, key=lambda r: r["trial"]), columns=columns(rows))
+    tmp = path.with_suffix(".csv.tmp")
+    df.to_csv(tmp, index=False, lineterminator="\n")
+    tmp.replace(path)
+
+
+def _stats(values: list[float]) -> dict:
+    vals = [v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)]
+    if not vals:
+        return {}
+    vals.sort()
+    n = len(vals)
+    mean = sum(vals) / n
+    return {"mean": mean, "min": vals[0], "max": vals[-1], "median": vals[n // 2] if n % 2 else
+            0.5 * (vals[n // 2 - 1] + vals[n // 2]), "n": n}
+
+
+def summarise(rows: list[dict], total: int, kind_summary: dict) -> dict:
+    counts = {s: sum(r["status"] == s for r in rows) for s in ("pass", "fail", "error")}
+    metrics = {}
+    for col in columns(rows):
+        if col in ("trial", "seed"):
+            continue
+        st = _stats([r.get(col) for r in rows])
+        if st:
+            metrics[col] = st
+    reasons: dict[str, int] = {}
+    for r in rows:
+        if r["status"] != "pass":
+            key = f"{r['failure_stage']}: {r['failure_reason']}"
+            reasons[key] = reasons.get(key, 0) + 1
+    return {"trials": total, "finished": len(rows), **counts,
+            "pass_rate": counts["pass"] / len(rows) if rows else None,
+            "failures": reasons, "metrics": metrics, **({"kind": kind_summary} if kind_summary else {})}
+
+
+def write_outputs(out_dir: Path, resolved_dict: dict, rows: list[dict], total: int) -> dict:
+    from waiter_cli.campaigns.registry import get_kind
+
+    kind = get_kind(resolved_dict["campaign"]["kind"])
+    rows = sorted(rows, key=lambda r: r["trial"])
+    write_csv(out_dir / "trials.csv", rows)
+    summary = summarise(rows, total, kind.summary(rows) if rows else {})
+    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    title = f"# {resolved_dict['campaign']['name']} ({resolved_dict['campaign']['kind']}, " \
+            f"profile {resolved_dict['campaign']['profile']})\n\n"
+    (out_dir / "table.md").write_text(title + kind.tables(rows, resolved_dict))
+    plots_dir = out_dir / "plots"
+    plots_dir.mkdir(exist_ok=True)
+    if rows:
+        kind.plots(rows, plots_dir, resolved_dict, out_dir / "artifacts")
+    return summary

@@ -1,0 +1,79 @@
+"""Running one trial: in a pool worker or in-process. Returns a plain row dict."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+import time
+import traceback
+
+from waiter_cli.campaigns.base import TrialContext, TrialResult
+
+BASE_COLUMNS = ("trial", "seed", "status", "failure_stage", "failure_reason", "wall_s")
+
+
+def init_worker(log_path: str | None) -> None:
+    """Pool initializer: send the C libraries' prints (PyBullet, OMPL) to a log file, at the
+    file-descriptor level, so they never tear the driver's progress bar."""
+    target = log_path or os.devnull
+    fd = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os.dup2(fd, 1)
+    os.dup2(fd, 2)
+    os.close(fd)
+
+
+@contextlib.contextmanager
+def quiet_fds(enabled: bool = True):
+    """Silence fd 1 and 2 for the duration (for in-process trials)."""
+    if not enabled:
+        yield
+        return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = os.dup(1), os.dup(2)
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 1)
+        os.dup2(null, 2)
+        yield
+    finally:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for f in (*saved, null):
+            os.close(f)
+
+
+def make_row(trial: int, seed: int, result: TrialResult, wall_s: float) -> dict:
+    row = {"trial": trial, "seed": seed, "status": result.status, "failure_stage": result.failure_stage,
+           "failure_reason": result.failure_reason, "wall_s": round(wall_s, 4)}
+    for key, value in result.metrics.items():
+        if key in row:
+            raise ValueError(f"metric {key!r} clashes with a base column")
+        row[key] = value
+    return row
+
+
+def error_row(trial: int, seed: int, stage: str, reason: str, wall_s: float = 0.0) -> dict:
+    return make_row(trial, seed, TrialResult("error", {}, stage, reason), wall_s)
+
+
+def run_one(resolved, trial: int, gui: bool = False) -> tuple[dict, dict]:
+    """Run trial ``trial``; never raises for the trial's own exceptions (they become an error row)."""
+    from waiter_cli.campaigns.registry import get_kind
+
+    seed = resolved.campaign.seed
+    kind = get_kind(resolved.campaign.kind)
+    t0 = time.perf_counter()
+    try:
+        result = kind.run_trial(TrialContext(trial, seed, resolved, gui=gui))
+    except Exception as exc:  # a trial's failure to run is data, not a crash of the campaign
+        tb = traceback.extract_tb(exc.__traceback__)
+        where = f" at {os.path.basename(tb[-1].filename)}:{tb[-1].lineno}" if tb else ""
+        msg = f"{type(exc).__name__}: {exc}{where}".replace("\n", " ")
+        return error_row(trial, seed, "exception", msg, time.perf_counter() - t0), {}
+    return make_row(trial, seed, result, time.perf_counter() - t0), result.artifacts
