@@ -160,7 +160,10 @@ def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = Non
         where = "--profile" if profile else f"{path}:{lines.get(('profile',), '')}: profile"
         raise UserError(f"{where}: unknown profile {prof!r} for kind {campaign.kind} "
                         f"(known: {', '.join(kind.profiles)})")
-    campaign = campaign.model_copy(update={"profile": prof})
+    update = {"profile": prof}
+    if profile is not None and profile != (data.get("profile") or kind.default_profile):
+        update["name"] = f"{campaign.name}-{profile}"  # its own results folder
+    campaign = campaign.model_copy(update=update)
     try:
         params = kind.make_params(prof, campaign.params)
     except ValidationError as exc:
