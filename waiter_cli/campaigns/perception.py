@@ -1,0 +1,154 @@
+"""``perception``: locate the tray's two handles in the Xtion cloud (thesis Table 5, Fig. 25).
+
+One trial: build the scene (robot, table, tray; seeded placement jitter), point the PTU at
+the tray (LookAtTheTray: pan 0, tilt -0.7), capture k depth frames with seeded noise,
+express each cloud in base_footprint through the robot's own kinematics (Pinocchio, from
+the measured PTU angles), run the pipeline, average the k estimates, and score them
+against the ground-truth handle points of the tray's actual pose.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
+from waiter_cli.perception.params import PROFILES, PerceptionParams, perception_params
+
+AXES = ("x", "y", "z")
+SIDES = ("left", "right")
+GRIPPER_OPENING = 0.035
+HANDLE_WIDTH = 0.012
+
+
+class LookAt(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    pan: float = 0.0
+    tilt: float = -0.7
+
+
+class PerceptionCampaignParams(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    pipeline: PerceptionParams
+    ptu: LookAt = LookAt()
+    tolerance_m: float = Field((GRIPPER_OPENING - HANDLE_WIDTH) / 2, gt=0,
+                               description="3D error above which a handle estimate fails (gripper slack)")
+    ptu_settle_s: float = Field(1.0, ge=0, description="simulated time for the PTU to reach its target")
+
+
+def _round(v: float) -> float:
+    return round(float(v), 6)
+
+
+class Perception(CampaignKind):
+    name = "perception"
+    description = "tray handle detection in the depth cloud (thesis Table 5)"
+    profiles = tuple(PROFILES)
+    default_profile = "default"
+
+    def make_params(self, profile: str, overrides: dict[str, Any]) -> PerceptionCampaignParams:
+        overrides = dict(overrides)
+        pipeline = perception_params(profile, overrides.pop("pipeline", None))
+        return PerceptionCampaignParams(pipeline=pipeline, **overrides)
+
+    def run_trial(self, ctx: TrialContext) -> TrialResult:
+        from waiter_cli.kinematics.phoebe import PhoebeKinematics
+        from waiter_cli.perception.pipeline import average_readings, locate_handles
+        from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
+        from waiter_cli.sim.client import open_client
+        from waiter_cli.sim.world import build_world
+
+        p: PerceptionCampaignParams = ctx.params
+        scen, world = ctx.resolved.scenario, ctx.resolved.world
+        timings: dict[str, float] = {}
+        t0 = time.perf_counter()
+        with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
+            sim = build_world(client, scen, world, ctx.rng("placement"))
+            sim.robot.set_ptu(p.ptu.pan, p.ptu.tilt)
+            sim.step(int(round(p.ptu_settle_s / scen.physics.timestep)))
+            timings["setup_s"] = time.perf_counter() - t0
+            kin = PhoebeKinematics()
+            cam = DepthCamera(client, scen.sensors.camera)
+            cam_rng, ransac_rng = ctx.rng("camera"), ctx.rng("ransac")
+            results, render_s, convert_s, transform_s = [], 0.0, 0.0, 0.0
+            for _ in range(p.pipeline.readings.k):
+                frame = cam.capture(camera_pose_world(sim), cam_rng)
+                render_s += frame.render_s
+                convert_s += frame.convert_s
+                t1 = time.perf_counter()
+                pan, tilt = sim.robot.ptu_angles()
+                points = to_frame(frame.points, kin.camera_pose(pan, tilt))
+                transform_s += time.perf_counter() - t1
+                results.append(locate_handles(points, p.pipeline, ransac_rng))
+            est = average_readings(results) if len(results) > 1 else results[0]
+            actual = sim.handles_in_base() if sim.tray_id is not None else None
+        timings.update(render_s=render_s, convert_s=convert_s, transform_s=transform_s)
+        for stage in est.timings_s:
+            timings[f"{stage}_s"] = sum(r.timings_s.get(stage, 0.0) for r in results)
+        return self._score(est, actual, p, timings, points, results[-1])
+
+    def _score(self, est, actual, p, timings, points, last) -> TrialResult:
+        m: dict[str, Any] = {}
+        for side in SIDES:
+            for i, ax in enumerate(AXES):
+                m[f"{side}_actual_{ax}"] = _round(actual[side][i]) if actual is not None else np.nan
+        for side in SIDES:
+            comp = getattr(est, side)
+            for i, ax in enumerate(AXES):
+                m[f"{side}_computed_{ax}"] = _round(comp[i]) if comp is not None else np.nan
+        errs = {}
+        for side in SIDES:
+            for ax in AXES:
+                m[f"{side}_err_{ax}_mm"] = _round(1000 * (m[f"{side}_computed_{ax}"] - m[f"{side}_actual_{ax}"]))
+            e3 = float(np.sqrt(sum(m[f"{side}_err_{ax}_mm"] ** 2 for ax in AXES)))
+            m[f"{side}_err_3d_mm"] = _round(e3)
+            errs[side] = e3
+        for key, n in est.n_points.items():
+            m[f"n_{key}"] = int(n)
+        m.update({k: round(v, 5) for k, v in timings.items()})
+        artifacts = {}
+        if last.tray_points is not None:
+            artifacts["cloud"] = points[:: max(1, len(points) // 30000)].astype(np.float32)
+            artifacts["tray"] = last.tray_points.astype(np.float32)
+            for side, pts in last.handle_points.items():
+                artifacts[f"handle_{side}"] = np.asarray(pts, dtype=np.float32)
+        for side in SIDES:
+            if getattr(est, side) is not None:
+                artifacts[f"computed_{side}"] = np.asarray(getattr(est, side))
+            if actual is not None:
+                artifacts[f"actual_{side}"] = np.asarray(actual[side])
+        if not est.found:
+            return TrialResult("fail", m, "perception", est.reason or "handles not found", artifacts)
+        if actual is None:
+            return TrialResult("fail", m, "perception", "handles reported but no tray in the scene", artifacts)
+        bad = [s for s in SIDES if not errs[s] <= 1000 * p.tolerance_m]
+        if bad:
+            reason = "; ".join(f"{s} handle error {errs[s]:.1f} mm > {1000 * p.tolerance_m:.1f} mm" for s in bad)
+            return TrialResult("fail", m, "perception", reason, artifacts)
+        return TrialResult("pass", m, artifacts=artifacts)
+
+    def tables(self, rows: list[dict], resolved: dict) -> str:
+        from waiter_cli.campaigns.perception_report import perception_tables
+
+        return perception_tables(rows, resolved)
+
+    def plots(self, rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
+        from waiter_cli.campaigns.perception_report import perception_plots
+
+        return perception_plots(rows, out_dir, artifacts_dir)
+
+    def summary(self, rows: list[dict]) -> dict[str, Any]:
+        out = {}
+        for side in SIDES:
+            vals = [r[f"{side}_err_3d_mm"] for r in rows if np.isfinite(r.get(f"{side}_err_3d_mm", np.nan))]
+            if vals:
+                out[f"{side}_err_3d_mm"] = {"mean": float(np.mean(vals)), "max": float(np.max(vals)),
+                                            "found": len(vals)}
+        return out
+
+
+KIND = Perception()
