@@ -1,0 +1,289 @@
+"""Parameters of the perception pipeline (every number the pipeline uses lives here).
+
+Two profiles:
+
+* ``thesis`` -- the original PCL pipeline's numbers (voxel leaf 0.01; pass-through
+  x [-1, 3.5], y [-1, 1], z [0.1, 3.5]; RANSAC 200 iterations, threshold 0.02, plane
+  inliers removed; Euclidean clusters, tolerance 0.025, size 200..50000, the largest kept;
+  handles = the outermost points, left = max y, right = min y; 3 readings averaged).
+* ``default`` -- this project's robust variant (see :mod:`waiter_cli.perception.pipeline`
+  for the method): 3 mm voxels, a crop around the table in front of the robot, a
+  near-horizontal-plane RANSAC (MSAC, 3 mm) with everything on or below the plane removed,
+  clusters with a 1.5 cm tolerance, and a geometric fit of each handle in the tray's principal-axis
+  frame.
+
+``perception_params(profile, overrides)`` deep-merges a dict of overrides onto a profile
+and validates the result.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class VoxelParams(_Model):
+    """Voxel-grid down-sampling (centroid of the points in each occupied voxel, grid aligned
+    to the frame origin as in PCL's VoxelGrid). ``leaf`` null or 0 = no down-sampling."""
+
+    leaf: float | None = Field(0.01, description="voxel edge (m); null/0 = off")
+
+    @field_validator("leaf")
+    @classmethod
+    def _leaf(cls, v: float | None) -> float | None:
+        if v is None:
+            return None
+        if v < 0:
+            raise ValueError(f"voxel leaf must be > 0 (or 0/null for none), got {v}")
+        return None if v == 0 else float(v)
+
+
+class CropParams(_Model):
+    """Pass-through box in base_footprint (m); a point is kept if min <= coord <= max."""
+
+    x: tuple[float, float] = (-1.0, 3.5)
+    y: tuple[float, float] = (-1.0, 1.0)
+    z: tuple[float, float] = (0.1, 3.5)
+
+    @model_validator(mode="after")
+    def _non_empty(self) -> "CropParams":
+        for axis in ("x", "y", "z"):
+            lo, hi = getattr(self, axis)
+            if not lo < hi:
+                raise ValueError(
+                    f"crop box is empty along {axis}: min {lo} must be < max {hi}"
+                )
+        return self
+
+
+class PlaneParams(_Model):
+    """RANSAC plane (the table top), followed by a least-squares refit on its inliers."""
+
+    iterations: int = Field(200, ge=1)
+    threshold: float = Field(0.02, gt=0, description="inlier distance (m)")
+    score: Literal["count", "msac"] = Field(
+        "count", description="'count' = inlier count (PCL RANSAC); 'msac' = truncated squared distance"
+    )
+    score_points: int | None = Field(
+        None, ge=3, description="score candidates on a random subset of this many points (null = all)"
+    )
+    max_tilt_deg: float | None = Field(
+        None, gt=0, le=90, description="only planes whose normal is within this angle of +z"
+    )
+    min_inliers: int = Field(3, ge=3, description="fewer inliers = no plane (nothing removed)")
+    remove: Literal["inliers", "below"] = Field(
+        "inliers",
+        description="'inliers': drop the points within remove_margin of the plane (PCL); "
+        "'below': drop every point less than remove_margin above the plane (or under it)",
+    )
+    remove_margin: float | None = Field(None, gt=0, description="null = threshold (m)")
+
+    @property
+    def margin(self) -> float:
+        return self.threshold if self.remove_margin is None else self.remove_margin
+
+
+class ClusterParams(_Model):
+    """Euclidean clustering (connected components at distance <= tolerance)."""
+
+    tolerance: float = Field(0.025, gt=0)
+    min_size: int = Field(200, ge=1)
+    max_size: int = Field(50000, ge=1)
+    select: Literal["largest", "nearest_to_plane_centre"] = "largest"
+    backend: Literal["scipy", "open3d"] = Field(
+        "scipy", description="scipy: KD-tree pairs + connected components; open3d: DBSCAN, min_points 1"
+    )
+    attach_distance: float = Field(
+        0.0, ge=0, description="merge into the tray clusters (>= attach_min_size points) this close to it (m); 0 = off"
+    )
+    attach_min_size: int = Field(20, ge=1)
+    min_extent: float = Field(
+        0.0, ge=0, description="reject clusters shorter than this along their principal axis (m)"
+    )
+    max_extent: float | None = Field(None, gt=0, description="... or longer than this (m)")
+
+    @model_validator(mode="after")
+    def _sizes(self) -> "ClusterParams":
+        if self.max_size < self.min_size:
+            raise ValueError(f"cluster max_size {self.max_size} < min_size {self.min_size}")
+        if self.max_extent is not None and self.max_extent <= self.min_extent:
+            raise ValueError("cluster max_extent must be > min_extent")
+        return self
+
+
+class HandleParams(_Model):
+    """How the two handle reference points are computed from the tray cluster.
+
+    ``outermost`` (thesis): left = the cluster point of largest y, right = smallest y.
+    ``robust_fit``: in the tray frame (u = principal in-plane axis, w = plane normal,
+    v = w x u) the handle points are those within ``band`` of each end along u (optionally
+    only the top ``top_band`` of them), within ``lateral_window`` of their median v; a
+    region wider than ``max_width`` is refused (the handle is not seen). The outer end
+    along u is the k-th outermost point plus (k - 0.5) / density (density of points along
+    u within ``end_window`` below it). The cross-section centre is fitted to the points
+    farther than ``end_exclude`` from the end (so a lip at the end does not bias it):
+    ``box`` fits a rectangle of the known cross-section ``size_v`` x ``size_w`` (each point
+    belongs to its nearest side); ``mean`` is the plain trimmed mean (biased towards the
+    faces the camera sees). See :mod:`waiter_cli.perception.pipeline`.
+    """
+
+    method: Literal["outermost", "robust_fit"] = "outermost"
+    band: float = Field(0.085, gt=0, description="handle region length from the outer end (m)")
+    lateral_window: float = Field(0.03, gt=0, description="max |v - median v| of handle points (m)")
+    top_band: float | None = Field(
+        None, gt=0, description="keep only the handle-region points within this of its k-th highest w (m); null = all"
+    )
+    end_k: int = Field(8, ge=1, description="k of the k-th outermost point")
+    end_window: float = Field(0.006, gt=0, description="window for the density along u (m)")
+    max_end_correction: float = Field(0.004, ge=0, description="cap of (k - 0.5) / density (m)")
+    end_exclude: float = Field(0.015, ge=0, description="points this close to the end are not used for the cross-section (m)")
+    cross_section: Literal["box", "mean"] = "box"
+    size_v: float = Field(0.01, gt=0, description="handle cross-section, horizontal (m)")
+    size_w: float = Field(0.01, gt=0, description="handle cross-section, vertical (m)")
+    box_iterations: int = Field(10, ge=1)
+    min_side_fraction: float = Field(
+        0.1, ge=0, le=1,
+        description="a coordinate is fitted from its two sides' points only if they are at least this "
+        "fraction of the points; else from the edges of the other sides' points",
+    )
+    trim: float = Field(0.1, ge=0, lt=0.5, description="fraction trimmed at each tail of robust means")
+    min_points: int = Field(10, ge=1, description="fewer handle points = 'no handle points'")
+    max_width: float | None = Field(
+        0.03, gt=0, description="handle region wider than this (10-90 % quantiles of v) = 'handle region too wide' (null = no check)"
+    )
+    refine_axis: bool = Field(
+        True, description="re-estimate the long axis from the two handles' tabs before the final fit"
+    )
+
+
+class ReadingsParams(_Model):
+    """Number of clouds captured and averaged per estimate (the runner's job; see
+    :func:`waiter_cli.perception.pipeline.average_readings`)."""
+
+    k: int = Field(1, ge=1)
+
+
+class PerceptionParams(_Model):
+    voxel: VoxelParams = VoxelParams()
+    crop: CropParams = CropParams()
+    plane: PlaneParams = PlaneParams()
+    cluster: ClusterParams = ClusterParams()
+    handles: HandleParams = HandleParams()
+    readings: ReadingsParams = ReadingsParams()
+
+
+PROFILES: dict[str, dict[str, Any]] = {
+    "thesis": {
+        "voxel": {"leaf": 0.01},
+        "crop": {"x": [-1.0, 3.5], "y": [-1.0, 1.0], "z": [0.1, 3.5]},
+        "plane": {
+            "iterations": 200,
+            "threshold": 0.02,
+            "score": "count",
+            "score_points": None,
+            "max_tilt_deg": None,
+            "min_inliers": 3,
+            "remove": "inliers",
+            "remove_margin": None,
+        },
+        "cluster": {
+            "tolerance": 0.025,
+            "min_size": 200,
+            "max_size": 50000,
+            "select": "largest",
+            "backend": "scipy",
+            "attach_distance": 0.0,
+            "min_extent": 0.0,
+            "max_extent": None,
+        },
+        "handles": {"method": "outermost"},
+        "readings": {"k": 3},
+    },
+    "default": {
+        "voxel": {"leaf": 0.003},
+        "crop": {"x": [0.3, 1.4], "y": [-0.8, 0.8], "z": [0.35, 1.0]},
+        "plane": {
+            "iterations": 300,
+            "threshold": 0.003,
+            "score": "msac",
+            "score_points": 20000,
+            "max_tilt_deg": 15.0,
+            "min_inliers": 200,
+            "remove": "below",
+            "remove_margin": 0.008,
+        },
+        "cluster": {
+            "tolerance": 0.015,
+            "min_size": 200,
+            "max_size": 500000,
+            "select": "largest",
+            "backend": "scipy",
+            "attach_distance": 0.05,
+            "attach_min_size": 20,
+            "min_extent": 0.2,
+            "max_extent": 1.0,
+        },
+        "handles": {
+            "method": "robust_fit",
+            "band": 0.085,
+            "lateral_window": 0.03,
+            "top_band": None,
+            "end_k": 8,
+            "end_window": 0.006,
+            "max_end_correction": 0.004,
+            "end_exclude": 0.015,
+            "cross_section": "box",
+            "size_v": 0.01,
+            "size_w": 0.01,
+            "box_iterations": 10,
+            "min_side_fraction": 0.1,
+            "trim": 0.1,
+            "min_points": 10,
+            "max_width": 0.03,
+            "refine_axis": True,
+        },
+        "readings": {"k": 1},
+    },
+}
+
+
+# Overrides for "tray2" (a bridge bar 0.10 x 0.01 x 0.005 over each short wall instead of
+# tabs): the handle is the top 5 mm of each end; its cross-section in (v, w) is the bar's
+# length x height. Use as perception_params("default", TRAY2_OVERRIDES).
+TRAY2_OVERRIDES: dict[str, Any] = {
+    "handles": {
+        "band": 0.025,
+        "top_band": 0.005,
+        "lateral_window": 0.07,
+        "max_width": 0.12,
+        "size_v": 0.10,
+        "size_w": 0.005,
+        "end_exclude": 0.0,
+    }
+}
+
+
+def _deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    out = copy.deepcopy(base)
+    for key, val in over.items():
+        if isinstance(val, dict) and isinstance(out.get(key), dict):
+            out[key] = _deep_merge(out[key], val)
+        else:
+            out[key] = copy.deepcopy(val)
+    return out
+
+
+def perception_params(profile: str = "default", overrides: dict | None = None) -> PerceptionParams:
+    """The named profile with ``overrides`` deep-merged onto it, validated."""
+    if profile not in PROFILES:
+        raise ValueError(
+            f"unknown perception profile {profile!r}; valid profiles: {', '.join(sorted(PROFILES))}"
+        )
+    data = _deep_merge(PROFILES[profile], overrides or {})
+    return PerceptionParams.model_validate(data)
