@@ -1,0 +1,52 @@
+# Tray models used by waiter (hand-written URDFs next to this file).
+#
+# Tray frame: origin at the centre of the BOTTOM face of the base plate, x along the
+# tray's long axis (the handles sit at the +x and -x ends), z up. The URDF root link
+# `tray_link` is this frame (PyBullet's getBasePositionAndOrientation returns it).
+#
+# Field definitions (all lengths in metres, points in the tray frame):
+#   urdf          file name relative to robot_models/
+#   mass          total mass in kg (friction mu 1 on all faces)
+#   handle_style  tab    = flat horizontal tab sticking out of the short wall, with an
+#                          end lip (tray_mod of the cafe world)
+#                 bridge = bar raised over the short wall on two posts
+#   handle_width  the handle dimension the fingers close on: for tab, the tab's
+#                 thickness in z (fingers closing vertically, thesis grasp orientation);
+#                 for bridge, the bar's width in x (fingers closing along the tray's long
+#                 axis on either side of the bar; the bar is only 0.005 thick in z)
+#   handle_size   full box size [x, y, z] of the grasped part (tab / bridge bar)
+#   handles       handle reference point per end = the OUTERMOST point of the handle
+#                 along the long axis (|x| maximal), at the centre of the handle's
+#                 cross-section in the two other axes. tray1: outer face of the end lip,
+#                 y 0, z = tab centre. tray2: outer face of the bridge bar, y 0, z = bar
+#                 centre. This is what an "outermost point" perception estimate targets.
+#   grasp         where the centre between the closed fingers should be for a good grasp.
+#                 tray1: middle of the free tab length between the short wall's outer
+#                 face (0.18) and the lip's inner face (0.268), at tab centre height.
+#                 tray2: centre of the bridge bar.
+#   grasp_minus_handle (implicit) = grasp - handles: constant offset a pick can apply to
+#                 a detected handle point.
+tray1:
+  urdf: tray1.urdf
+  mass: 0.33
+  handle_style: tab
+  handle_width: 0.010
+  handle_size: [0.10, 0.01, 0.01]
+  handles:
+    plus_x: [0.272, 0.0, 0.055]
+    minus_x: [-0.272, 0.0, 0.055]
+  grasp:
+    plus_x: [0.224, 0.0, 0.055]
+    minus_x: [-0.224, 0.0, 0.055]
+tray2:
+  urdf: tray2.urdf
+  mass: 0.25
+  handle_style: bridge
+  handle_width: 0.010
+  handle_size: [0.01, 0.10, 0.005]
+  handles:
+    plus_x: [0.18, 0.0, 0.0875]
+    minus_x: [-0.18, 0.0, 0.0875]
+  grasp:
+    plus_x: [0.175, 0.0, 0.0875]
+    minus_x: [-0.175, 0.0, 0.0875]
