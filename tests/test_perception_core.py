@@ -76,7 +76,7 @@ def test_thesis_profile_outermost_rule():
     # near the handles (1 cm voxels; the outermost voxel may sit anywhere on the lip)
     el, er = _errors(res, left, right)
     assert el < 0.04 and er < 0.04
-    assert perception_params("thesis").readings.k == 3
+    assert perception_params("thesis").readings.k == 1  # Table 5 scored single readings
 
 
 def test_handles_follow_tray_and_table():
@@ -127,7 +127,8 @@ def test_result_bookkeeping():
     assert set(res.n_points) == set(N_POINT_KEYS)
     assert set(res.timings_s) == set(STAGES)
     n = res.n_points
-    assert n["raw"] == len(pts) >= n["voxel"] >= n["crop"] >= n["non_plane"] >= n["tray"] > n["left"] > 0
+    assert perception_params("default").crop_before_voxel  # default crops first, then down-samples
+    assert n["raw"] == len(pts) >= n["crop"] >= n["voxel"] >= n["non_plane"] >= n["tray"] > n["left"] > 0
     assert len(res.tray_points) == n["tray"]
     assert len(res.handle_points["left"]) == n["left"]
     a, b, c, d = res.plane

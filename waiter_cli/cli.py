@@ -66,11 +66,14 @@ def run_campaign_cmd(
                         console=console)
     task = None
 
-    def on_start(total: int, skipped: int):
+    def on_start(total: int, done: dict[str, int]):
         nonlocal task
+        skipped = sum(done.values())
         if skipped:
             console.print(f"resuming: {skipped} of {total} trials already done")
-        task = progress.add_task(resolved.campaign.name, total=total, completed=skipped, p=0, f=0, e=0)
+        counts.update(done)
+        task = progress.add_task(resolved.campaign.name, total=total, completed=skipped, p=counts["pass"],
+                                 f=counts["fail"], e=counts["error"])
 
     def on_row(row: dict):
         counts[row["status"]] += 1
@@ -80,7 +83,9 @@ def run_campaign_cmd(
         info = run_campaign(resolved, out, workers=workers, fresh=fresh, on_start=on_start, on_row=on_row)
     summary = write_outputs(info.out_dir, resolved.as_dict(), info.rows, info.total)
     out_console = Console()
-    out_console.print(Markdown((info.out_dir / "table.md").read_text()))
+    from waiter_cli.campaigns.registry import get_kind
+
+    out_console.print(Markdown(get_kind(resolved.campaign.kind).terminal_table(info.rows, resolved.as_dict())))
     out_console.print(f"{summary['pass']} pass, {summary['fail']} fail, {summary['error']} error "
                       f"of {info.total} trials ({info.skipped} resumed)")
     out_console.print(f"results: {info.out_dir}/ (trials.csv, summary.json, table.md, plots/)")

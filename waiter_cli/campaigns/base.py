@@ -65,7 +65,9 @@ class CampaignKind:
     fresh_process: bool = False  # True: one process per trial (e.g. OMPL's global RNG)
     params_model: type[BaseModel] | None = None
 
-    def make_params(self, profile: str, overrides: dict[str, Any]) -> BaseModel:
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None) -> BaseModel:
+        """The kind's validated parameters: the profile, then the campaign's ``params`` on top.
+        ``scenario`` (the resolved Scenario) lets a kind adapt to known object models."""
         if self.params_model is None:
             raise NotImplementedError
         return self.params_model.model_validate(overrides)
@@ -76,6 +78,10 @@ class CampaignKind:
     def tables(self, rows: list[dict], resolved: dict) -> str:
         """The thesis-style table(s) as Markdown."""
         return generic_table(rows)
+
+    def terminal_table(self, rows: list[dict], resolved: dict) -> str:
+        """What the CLI prints at the end (Markdown, one screen); the full table by default."""
+        return self.tables(rows, resolved)
 
     def plots(self, rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
         return []

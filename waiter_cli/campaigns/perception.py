@@ -17,12 +17,15 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
-from waiter_cli.perception.params import PROFILES, PerceptionParams, perception_params
+from waiter_cli.config.loader import deep_merge
+from waiter_cli.config.resolve import tray_catalogue
+from waiter_cli.perception.params import PROFILES, TRAY2_OVERRIDES, PerceptionParams, profile_dict
 
 AXES = ("x", "y", "z")
 SIDES = ("left", "right")
 GRIPPER_OPENING = 0.035
 HANDLE_WIDTH = 0.012
+HANDLE_STYLE_OVERRIDES = {"bridge": TRAY2_OVERRIDES}  # handle shape parameters per tray handle style
 
 
 class LookAt(BaseModel):
@@ -37,7 +40,7 @@ class PerceptionCampaignParams(BaseModel):
     ptu: LookAt = LookAt()
     tolerance_m: float = Field((GRIPPER_OPENING - HANDLE_WIDTH) / 2, gt=0,
                                description="3D error above which a handle estimate fails (gripper slack)")
-    ptu_settle_s: float = Field(1.0, ge=0, description="simulated time for the PTU to reach its target")
+    ptu_settle_s: float = Field(0.6, ge=0, description="simulated time for the PTU to reach its target")
 
 
 def _round(v: float) -> float:
@@ -50,13 +53,20 @@ class Perception(CampaignKind):
     profiles = tuple(PROFILES)
     default_profile = "default"
 
-    def make_params(self, profile: str, overrides: dict[str, Any]) -> PerceptionCampaignParams:
-        overrides = dict(overrides)
-        pipeline = perception_params(profile, overrides.pop("pipeline", None))
-        return PerceptionCampaignParams(pipeline=pipeline, **overrides)
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None) -> PerceptionCampaignParams:
+        """Profile -> the tray model's handle shape (a known object, not its pose) -> the campaign's params."""
+        pipeline = overrides.get("pipeline") or {}
+        if not isinstance(pipeline, dict):
+            raise ValueError("pipeline: expected a mapping of perception parameters")
+        merged = profile_dict(profile)
+        if profile == "default" and scenario is not None and scenario.tray is not None:
+            style = tray_catalogue().get(scenario.tray.model, {}).get("handle_style")
+            merged = deep_merge(merged, HANDLE_STYLE_OVERRIDES.get(style, {}))
+        merged = deep_merge(merged, pipeline)
+        return PerceptionCampaignParams.model_validate({**overrides, "pipeline": merged})
 
     def run_trial(self, ctx: TrialContext) -> TrialResult:
-        from waiter_cli.kinematics.phoebe import PhoebeKinematics
+        from waiter_cli.kinematics.phoebe import shared_kinematics
         from waiter_cli.perception.pipeline import average_readings, locate_handles
         from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
         from waiter_cli.sim.client import open_client
@@ -71,7 +81,7 @@ class Perception(CampaignKind):
             sim.robot.set_ptu(p.ptu.pan, p.ptu.tilt)
             sim.step(int(round(p.ptu_settle_s / scen.physics.timestep)))
             timings["setup_s"] = time.perf_counter() - t0
-            kin = PhoebeKinematics()
+            kin = shared_kinematics()
             cam = DepthCamera(client, scen.sensors.camera)
             cam_rng, ransac_rng = ctx.rng("camera"), ctx.rng("ransac")
             results, render_s, convert_s, transform_s = [], 0.0, 0.0, 0.0
@@ -135,6 +145,11 @@ class Perception(CampaignKind):
         from waiter_cli.campaigns.perception_report import perception_tables
 
         return perception_tables(rows, resolved)
+
+    def terminal_table(self, rows: list[dict], resolved: dict) -> str:
+        from waiter_cli.campaigns.perception_report import perception_terminal_table
+
+        return perception_terminal_table(rows)
 
     def plots(self, rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
         from waiter_cli.campaigns.perception_report import perception_plots

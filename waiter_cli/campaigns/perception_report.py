@@ -44,15 +44,7 @@ def perception_tables(rows: list[dict], resolved: dict) -> str:
         cells = [str(r["trial"] + 1)] + [_fmt(r.get(c)) for c in TABLE5_COLUMNS]
         cells += [_fmt(r.get("left_err_3d_mm"), 1), _fmt(r.get("right_err_3d_mm"), 1), r["status"]]
         lines.append("| " + " | ".join(cells) + " |")
-    lines += ["", "3D error per handle (mm):", "", "| handle | found | mean | max | thesis mean | thesis max |",
-              "|:---|---:|---:|---:|---:|---:|"]
-    thesis = _thesis_errors_mm()
-    for side in SIDES:
-        e = _errors_mm(rows, side)
-        t = thesis[side]
-        mean = f"{e.mean():.1f}" if len(e) else "—"
-        mx = f"{e.max():.1f}" if len(e) else "—"
-        lines.append(f"| {side} | {len(e)}/{len(rows)} | {mean} | {mx} | {t.mean():.1f} | {t.max():.1f} |")
+    lines += [""] + error_summary(rows)
     if resolved["campaign"]["profile"] == "thesis":
         lines += ["", "The thesis's own Table 5 (m), beside ours:", "",
                   "| test | " + " | ".join(TABLE5_COLUMNS) + " |", "|" + "---:|" * (len(TABLE5_COLUMNS) + 1)]
@@ -65,6 +57,32 @@ def perception_tables(rows: list[dict], resolved: dict) -> str:
         lines += ["", "Failed trials:", ""] + [f"- trial {r['trial']}: {r['failure_stage']}: {r['failure_reason']}"
                                                for r in failures]
     return "\n".join(lines) + "\n"
+
+
+def error_summary(rows: list[dict]) -> list[str]:
+    lines = ["3D error per handle (mm):", "", "| handle | found | mean | max | thesis mean | thesis max |",
+             "|:---|---:|---:|---:|---:|---:|"]
+    thesis = _thesis_errors_mm()
+    for side in SIDES:
+        e = _errors_mm(rows, side)
+        t = thesis[side]
+        mean = f"{e.mean():.1f}" if len(e) else "—"
+        mx = f"{e.max():.1f}" if len(e) else "—"
+        lines.append(f"| {side} | {len(e)}/{len(rows)} | {mean} | {mx} | {t.mean():.1f} | {t.max():.1f} |")
+    return lines
+
+
+def perception_terminal_table(rows: list[dict]) -> str:
+    """Errors per trial and axis (mm), narrow enough for a terminal."""
+    head = ["trial"] + [f"{s[0].upper()} {a}" for s in SIDES for a in AXES + ("3d",)] + ["status"]
+    lines = ["Computed - actual handle position (mm):", "", "| " + " | ".join(head) + " |",
+             "|" + "---:|" * (len(head) - 1) + ":---|"]
+    for r in rows[:40]:
+        cells = [str(r["trial"])] + [_fmt(r.get(f"{s}_err_{a}_mm"), 1) for s in SIDES for a in AXES + ("3d",)]
+        lines.append("| " + " | ".join(cells + [r["status"]]) + " |")
+    if len(rows) > 40:
+        lines.append(f"| ... {len(rows) - 40} more in table.md | |")
+    return "\n".join(lines + [""] + error_summary(rows)) + "\n"
 
 
 def perception_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> list[Path]:

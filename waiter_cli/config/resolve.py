@@ -164,13 +164,13 @@ def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = Non
     if profile is not None and profile != (data.get("profile") or kind.default_profile):
         update["name"] = f"{campaign.name}-{profile}"  # its own results folder
     campaign = campaign.model_copy(update=update)
+    scenario, world = load_scenario(campaign.scenario, path)
     try:
-        params = kind.make_params(prof, campaign.params)
+        params = kind.make_params(prof, campaign.params, scenario)
     except ValidationError as exc:
         raise UserError(format_validation_error(exc, path, lines, ("params",))) from None
     except ValueError as exc:
         raise UserError(f"{path}: params: {exc}") from None
-    scenario, world = load_scenario(campaign.scenario, path)
     return Resolved(path, campaign, scenario, world, params)
 
 

@@ -21,6 +21,8 @@ x flips so the frame stays right-handed). ``mirror_pose`` implements exactly thi
 
 from __future__ import annotations
 
+import functools
+
 from pathlib import Path
 
 import numpy as np
@@ -135,3 +137,9 @@ class PhoebeKinematics:
     def camera_pose(self, pan: float, tilt: float) -> np.ndarray:
         """Pose of ``xtion_optical_frame`` (z forward, x right, y down)."""
         return self.fk("xtion_optical_frame", {"ptu_pan_joint": pan, "ptu_tilt_joint": tilt})
+
+
+@functools.cache
+def shared_kinematics() -> PhoebeKinematics:
+    """One Pinocchio model of the shipped URDF per process (loading it costs ~0.1 s)."""
+    return PhoebeKinematics()

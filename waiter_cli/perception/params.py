@@ -21,6 +21,7 @@ from __future__ import annotations
 import copy
 from typing import Any, Literal
 
+from waiter_cli.config.loader import deep_merge
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 
@@ -170,6 +171,9 @@ class ReadingsParams(_Model):
 
 
 class PerceptionParams(_Model):
+    crop_before_voxel: bool = Field(
+        False, description="crop first (fast: the voxel grid then sees ~10x fewer points); "
+        "the thesis's PCL order is voxel then crop")
     voxel: VoxelParams = VoxelParams()
     crop: CropParams = CropParams()
     plane: PlaneParams = PlaneParams()
@@ -203,9 +207,10 @@ PROFILES: dict[str, dict[str, Any]] = {
             "max_extent": None,
         },
         "handles": {"method": "outermost"},
-        "readings": {"k": 3},
+        "readings": {"k": 1},  # Table 5 scored single readings; integration averages 3
     },
     "default": {
+        "crop_before_voxel": True,
         "voxel": {"leaf": 0.003},
         "crop": {"x": [0.3, 1.4], "y": [-0.8, 0.8], "z": [0.35, 1.0]},
         "plane": {
@@ -269,21 +274,15 @@ TRAY2_OVERRIDES: dict[str, Any] = {
 }
 
 
-def _deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
-    out = copy.deepcopy(base)
-    for key, val in over.items():
-        if isinstance(val, dict) and isinstance(out.get(key), dict):
-            out[key] = _deep_merge(out[key], val)
-        else:
-            out[key] = copy.deepcopy(val)
-    return out
-
-
 def perception_params(profile: str = "default", overrides: dict | None = None) -> PerceptionParams:
     """The named profile with ``overrides`` deep-merged onto it, validated."""
+    return PerceptionParams.model_validate(profile_dict(profile, overrides))
+
+
+def profile_dict(profile: str, overrides: dict | None = None) -> dict[str, Any]:
+    """The named profile's parameters with ``overrides`` deep-merged, not yet validated."""
     if profile not in PROFILES:
         raise ValueError(
             f"unknown perception profile {profile!r}; valid profiles: {', '.join(sorted(PROFILES))}"
         )
-    data = _deep_merge(PROFILES[profile], overrides or {})
-    return PerceptionParams.model_validate(data)
+    return deep_merge(copy.deepcopy(PROFILES[profile]), overrides or {})

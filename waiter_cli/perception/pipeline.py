@@ -126,11 +126,16 @@ def locate_handles(points: np.ndarray, params: PerceptionParams, rng: np.random.
 
     t0 = clock()
     pts = finite_points(raw)
-    pts = voxel_downsample(pts, params.voxel.leaf)
-    res.n_points["voxel"] = len(pts)
-    t1 = clock()
-    pts = crop_box(pts, params.crop)
-    res.n_points["crop"] = len(pts)
+    t_voxel = t_crop = 0.0
+    for stage in (("crop", "voxel") if params.crop_before_voxel else ("voxel", "crop")):
+        ts = clock()
+        if stage == "voxel":
+            pts = voxel_downsample(pts, params.voxel.leaf)
+            t_voxel = clock() - ts
+        else:
+            pts = crop_box(pts, params.crop)
+            t_crop = clock() - ts
+        res.n_points[stage] = len(pts)
     t2 = clock()
     plane = ransac_plane(pts, params.plane, rng)
     pts = remove_plane(pts, plane, params.plane)
@@ -140,7 +145,8 @@ def locate_handles(points: np.ndarray, params: PerceptionParams, rng: np.random.
     labels = cluster_labels(pts, params.cluster.tolerance, params.cluster.backend)
     tray = select_cluster(pts, labels, params.cluster, plane)
     t4 = clock()
-    res.timings_s.update(voxel=t1 - t0, crop=t2 - t1, plane=t3 - t2, cluster=t4 - t3)
+    res.timings_s.update(voxel=t_voxel + (t2 - t0 - t_voxel - t_crop), crop=t_crop, plane=t3 - t2,
+                         cluster=t4 - t3)
     if tray is None:
         res.reason = NO_CLUSTER
         return res

@@ -75,7 +75,7 @@ def save_artifacts(out_dir: Path, trial: int, artifacts: dict) -> None:
 
 
 def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None, fresh: bool = False,
-                 on_start: Callable[[int, int], None] | None = None,
+                 on_start: Callable[[int, dict[str, int]], None] | None = None,
                  on_row: Callable[[dict], None] | None = None) -> RunInfo:
     from pebble import ProcessExpired, ProcessPool
 
@@ -90,7 +90,8 @@ def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None,
         done = store.done()
         pending = [i for i in range(total) if i not in done]
         if on_start:
-            on_start(total, total - len(pending))
+            finished = [r["status"] for r in store.rows() if r["trial"] < total]
+            on_start(total, {s: finished.count(s) for s in ("pass", "fail", "error")})
         if pending:
             n = max(1, min(workers or os.cpu_count() or 1, len(pending)))
             import multiprocessing
