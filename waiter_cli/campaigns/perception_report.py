@@ -12,6 +12,8 @@ TABLE5_COLUMNS = [f"{s}_{kind}_{a}" for s in SIDES for kind in ("actual", "compu
 
 
 def _fmt(v, nd=4) -> str:
+    if v is None:
+        return "—"
     try:
         f = float(v)
     except (TypeError, ValueError):
