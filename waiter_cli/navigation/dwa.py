@@ -1,0 +1,273 @@
+"""Dynamic Window Approach local planner after ROS ``dwa_local_planner`` (Kinetic).
+
+Each control cycle: the dynamic window is the velocities reachable within one period
+(``1 / controller_frequency``) under the acceleration limits; ``vx_samples x vth_samples``
+(plus zero) constant-velocity unicycle rollouts of ``sim_time`` are integrated exactly
+(arcs) every ``sim_granularity`` metres / ``angular_sim_granularity`` radians. Samples
+slower than ``min_trans_vel`` that also turn slower than ``min_rot`` are dropped (ROS). A
+rollout is illegal if at any step the footprint outline (padded by ``footprint_padding``,
+sampled every half cell) touches a lethal or unknown cell (ROS ``CostmapModel``) or, a
+little stricter than ROS, the robot centre is on an inscribed cell. Legal rollouts are
+scored like ROS, distances in metres::
+
+    0.5 * path_bias * (d_path(end) + d_path(nose)) + 0.5 * goal_bias * (d_goal(end) +
+    d_front_goal(nose)) + occdist_bias * max footprint cost along the rollout
+
+where the nose is ``forward_point_distance`` ahead of the end pose, the goal is the last
+point of the global path inside the local window and the front goal is that point moved
+``forward_point_distance`` along the path's last direction (alignment is switched off
+within ``forward_point_distance`` of the goal, as in ROS). Differences from ROS: the
+nose's path distance is measured to the path extended to the front goal (otherwise a nose
+passing the end of the path is penalised and the robot crawls into the goal); within
+``min_trans_vel * sim_time`` of the goal slower samples are allowed (so it can stop on a
+5 cm tolerance without circling); distances are Euclidean, not a grid BFS, so a path
+through a new obstacle is not routed around here: the robot stops, reports ``blocked``
+and the caller replans / recovers.
+
+Within ``xy_goal_tolerance`` (latched) the robot stops and then rotates in place to the
+goal yaw (ROS ``LatchedStopRotateController``).
+
+Default ``sim_time`` is 1.7 s, not the thesis's 4.0 s: with constant-velocity rollouts
+and the max-over-rollout obstacle cost, 4 s arcs (2.4 m at 0.6 m/s) make the robot slow
+down long before every table it passes and approach the goal slowly; in the synthetic
+cafe the start-to-serving-table drive (14.3 m) took 55 s with 4.0 s and 40 s with 1.7 s
+(same success, no contact). 1.7 s is the usual ROS choice and still looks ahead > 1 m.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .costmap import (INSCRIBED, LETHAL, PHOEBE_FOOTPRINT, Costmap, circumscribed_radius, pad_polygon,
+                      polygon_outline)
+
+
+@dataclass
+class DWAParams:
+    max_vel_x: float = 0.6
+    min_vel_x: float = 0.0  # 0: forward only
+    max_rot: float = 2.0
+    min_rot: float = 0.3  # minimum |w| of an in-place rotation
+    min_trans_vel: float = 0.1  # below this (and |w| < min_rot) a sample is "not moving" (ROS);
+    # lowered to distance-to-goal / sim_time in the final approach
+    acc_x: float = 2.0
+    acc_theta: float = 4.0
+    sim_time: float = 1.7
+    sim_granularity: float = 0.025
+    angular_sim_granularity: float = 0.1
+    vx_samples: int = 20
+    vth_samples: int = 40
+    path_bias: float = 32.0
+    goal_bias: float = 20.0
+    occdist_bias: float = 0.55
+    forward_point_distance: float = 0.325
+    xy_goal_tolerance: float = 0.05
+    yaw_goal_tolerance: float = 0.05
+    controller_frequency: float = 10.0
+    local_window: float = 5.0  # side of the rolling local costmap (path beyond it ignored)
+    stopped_vel: float = 0.01  # |v| and |w| below these count as stopped
+    footprint: np.ndarray = field(default_factory=lambda: PHOEBE_FOOTPRINT.copy())
+    footprint_padding: float = 0.01  # ROS default: the outline is checked 1 cm further out
+
+
+@dataclass
+class Command:
+    v: float
+    w: float
+    ok: bool
+    reason: str
+    goal_reached: bool = False
+    blocked: bool = False
+    score: float = math.inf
+    trajectory: np.ndarray | None = None  # (n, 3) best rollout
+
+
+def angle_diff(a, b):
+    """a - b wrapped to [-pi, pi)."""
+    return (np.asarray(a) - b + np.pi) % (2 * np.pi) - np.pi
+
+
+def rollout(pose, v, w, times) -> np.ndarray:
+    """Exact unicycle poses ``(S, n, 3)`` for constant ``v, w`` (arrays ``(S,)``) at ``times``."""
+    x0, y0, th0 = (float(c) for c in pose[:3])
+    v, w, t = np.asarray(v, float)[:, None], np.asarray(w, float)[:, None], np.asarray(times, float)[None, :]
+    th = th0 + w * t
+    straight = np.abs(w) < 1e-9
+    ws = np.where(straight, 1.0, w)
+    x = np.where(straight, x0 + v * t * np.cos(th0), x0 + v / ws * (np.sin(th) - np.sin(th0)))
+    y = np.where(straight, y0 + v * t * np.sin(th0), y0 - v / ws * (np.cos(th) - np.cos(th0)))
+    return np.stack([x, y, th], axis=-1)
+
+
+class DWAPlanner:
+    def __init__(self, params: DWAParams | None = None):
+        self.p = params or DWAParams()
+        self._footprint = pad_polygon(self.p.footprint, self.p.footprint_padding)
+        self._r_circ = circumscribed_radius(self._footprint)
+        self._outlines: dict[float, np.ndarray] = {}
+        self._latched_goal: tuple[float, float] | None = None
+
+    def reset(self) -> None:
+        self._latched_goal = None
+
+    # ---- costmap lookups ----------------------------------------------------------------
+    def _prepare(self, cm: Costmap) -> dict:
+        """Flat costs/distances padded with unknown (255 / 0 m): lookups need no bounds test."""
+        pad = int(np.ceil((self._r_circ + 0.1) / cm.resolution)) + 2
+        if cm.resolution not in self._outlines:  # outline sampled every half cell
+            self._outlines[cm.resolution] = polygon_outline(self._footprint, 0.5 * cm.resolution).astype(np.float32)
+        costs = np.pad(cm.costs, pad, constant_values=255)
+        return {"pad": pad, "inv": 1.0 / cm.resolution, "ox": cm.origin[0], "oy": cm.origin[1],
+                "shape": costs.shape, "costs": costs.ravel(),
+                "dist": np.pad(cm.distance, pad, constant_values=0.0).ravel(),
+                "near": self._r_circ + cm.inflation_radius + 2 * cm.resolution,
+                "outline": self._outlines[cm.resolution]}
+
+    @staticmethod
+    def _flat(prep: dict, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        Hp, Wp = prep["shape"]
+        inv = np.float32(prep["inv"])
+        c = ((x - np.float32(prep["ox"])) * inv + np.float32(prep["pad"])).astype(np.int32)
+        r = ((y - np.float32(prep["oy"])) * inv + np.float32(prep["pad"])).astype(np.int32)
+        np.clip(c, 0, Wp - 1, out=c)
+        np.clip(r, 0, Hp - 1, out=r)
+        return r * Wp + c
+
+    def evaluate(self, poses: np.ndarray, cm: Costmap | dict) -> tuple[np.ndarray, np.ndarray]:
+        """Per pose ``(..., 3)``: legal flag and footprint cost (max of the centre cell and
+        the outline cells)."""
+        prep = cm if isinstance(cm, dict) else self._prepare(cm)
+        flat = poses.reshape(-1, 3).astype(np.float32)
+        i = self._flat(prep, flat[:, 0], flat[:, 1])
+        cost = prep["costs"].take(i).astype(np.int32)
+        legal = cost < INSCRIBED
+        near = np.flatnonzero(legal & (prep["dist"].take(i) <= prep["near"]))
+        if len(near):
+            q = flat[near]
+            co, si = np.cos(q[:, 2:3]), np.sin(q[:, 2:3])
+            ox, oy = prep["outline"][:, 0], prep["outline"][:, 1]
+            j = self._flat(prep, q[:, :1] + co * ox - si * oy, q[:, 1:2] + si * ox + co * oy)
+            oc = prep["costs"].take(j).max(axis=1).astype(np.int32)
+            legal[near[oc >= LETHAL]] = False
+            cost[near] = np.maximum(cost[near], oc)
+        return legal.reshape(poses.shape[:-1]), cost.reshape(poses.shape[:-1])
+
+    # ---- main entry ---------------------------------------------------------------------
+    def compute(self, pose, velocity, global_path, costmap: Costmap, goal_yaw: float | None = None) -> Command:
+        """One control cycle. ``velocity = (v, w)`` is the robot's current velocity."""
+        p = self.p
+        pose = np.asarray(pose, dtype=float)
+        v0, w0 = float(velocity[0]), float(velocity[1])
+        path = np.asarray(global_path, dtype=float).reshape(-1, 2)
+        if len(path) == 0:
+            return Command(0.0, 0.0, False, "empty path")
+        goal = path[-1]
+        if self._latched_goal is not None and np.hypot(*(goal - self._latched_goal)) > 1e-6:
+            self._latched_goal = None
+        if self._latched_goal is not None or np.hypot(*(goal - pose[:2])) <= p.xy_goal_tolerance:
+            self._latched_goal = (float(goal[0]), float(goal[1]))
+            return self._at_goal(pose, v0, w0, costmap, goal_yaw)
+        local = self._local_path(pose, path)
+        dt = 1.0 / p.controller_frequency
+        vs = np.linspace(max(p.min_vel_x, v0 - p.acc_x * dt), min(p.max_vel_x, v0 + p.acc_x * dt), p.vx_samples)
+        wlo, whi = max(-p.max_rot, w0 - p.acc_theta * dt), min(p.max_rot, w0 + p.acc_theta * dt)
+        ws = np.linspace(wlo, whi, p.vth_samples)
+        if wlo <= 0.0 <= whi:
+            ws = np.unique(np.r_[ws, 0.0])
+        V, Wv = (m.ravel() for m in np.meshgrid(vs, ws))
+        # near the goal slower samples are allowed, so that one can stop on the goal
+        min_v = min(p.min_trans_vel, max(0.01, float(np.hypot(*(goal - pose[:2]))) / p.sim_time))
+        keep = (np.abs(V) >= min_v) | (np.abs(Wv) >= p.min_rot)
+        V, Wv = V[keep], Wv[keep]
+        if len(V) == 0:
+            return Command(0.0, 0.0, False, "blocked: no velocity sample in the dynamic window", blocked=True)
+        n = int(np.ceil(max(np.abs(V).max() * p.sim_time / p.sim_granularity,
+                            np.abs(Wv).max() * p.sim_time / p.angular_sim_granularity, 1.0)))
+        times = np.arange(1, n + 1) * (p.sim_time / n)
+        traj = rollout(pose, V, Wv, times)
+        # Exact branch and bound: the obstacle term is >= 0, so candidates are checked in
+        # order of their path + goal score and the search stops once none can win.
+        prep = self._prepare(costmap)
+        centre = prep["costs"].take(self._flat(prep, traj[..., 0], traj[..., 1]))
+        centre_ok = (centre < INSCRIBED).all(axis=1)  # cheap first cut
+        partial = np.where(centre_ok, self._score(pose, traj, local), math.inf)
+        order = np.argsort(partial, kind="stable")[: int(centre_ok.sum())]
+        best, best_i = math.inf, -1
+        for b in range(0, len(order), 64):
+            idx = order[b : b + 64]
+            if partial[idx[0]] >= best:
+                break
+            legal, cost = self.evaluate(traj[idx], prep)
+            full = np.where(legal.all(axis=1), partial[idx] + p.occdist_bias * cost.max(axis=1), math.inf)
+            k = int(np.argmin(full))
+            if full[k] < best:
+                best, best_i = float(full[k]), int(idx[k])
+        if best_i < 0:
+            return Command(0.0, 0.0, False, "blocked: no valid trajectory", blocked=True)
+        return Command(float(V[best_i]), float(Wv[best_i]), True, "following path", score=best,
+                       trajectory=traj[best_i])
+
+    def _local_path(self, pose, path: np.ndarray) -> np.ndarray:
+        """The path densified to 2.5 cm, from the point nearest the robot up to where it
+        first leaves the local window."""
+        if len(path) > 1:
+            seg = np.diff(path, axis=0)
+            m = np.maximum(1, np.ceil(np.hypot(*seg.T) / 0.025).astype(int))
+            j = np.repeat(np.arange(len(seg)), m)
+            f = (np.arange(m.sum()) - np.repeat(np.cumsum(m) - m, m)) / np.repeat(m, m)
+            path = np.concatenate([path[j] + seg[j] * f[:, None], path[-1:]])
+        i = int(np.argmin(np.hypot(*(path - pose[:2]).T)))
+        rest = path[i:]
+        out = np.flatnonzero((np.abs(rest - pose[:2]) > 0.5 * self.p.local_window).any(axis=1))
+        return rest[: out[0]] if len(out) and out[0] > 0 else rest
+
+    def _score(self, pose, traj, local) -> np.ndarray:
+        """Path and goal terms of the score (the obstacle term is added by the caller)."""
+        p = self.p
+        end = traj[:, -1]
+        nose = end[:, :2] + p.forward_point_distance * np.stack([np.cos(end[:, 2]), np.sin(end[:, 2])], -1)
+        goal = local[-1]
+        far = np.flatnonzero(np.hypot(*(local - goal).T) >= p.forward_point_distance)
+        direction = goal - (local[far[-1]] if len(far) else pose[:2])  # over >= one nose length
+        nrm = np.hypot(*direction)
+        front_goal = goal + (p.forward_point_distance * direction / nrm if nrm > 1e-9 else 0.0)
+        d_end, _ = cKDTree(local).query(end[:, :2])
+        align = np.hypot(*(goal - pose[:2])) > p.forward_point_distance
+        if align:  # the nose's path is the local path extended to the front goal
+            ext = goal + (front_goal - goal) * np.linspace(0.0, 1.0, 14)[1:, None]
+            d_nose = cKDTree(np.concatenate([local, ext])).query(nose)[0]
+        else:
+            d_nose = 0.0
+        g_end = np.hypot(*(end[:, :2] - goal).T)
+        g_nose = np.hypot(*(nose - front_goal).T)
+        return 0.5 * p.path_bias * (d_end + d_nose) + 0.5 * p.goal_bias * (g_end + g_nose)
+
+    def _at_goal(self, pose, v0, w0, cm: Costmap, goal_yaw) -> Command:
+        p = self.p
+        dt = 1.0 / p.controller_frequency
+        if abs(v0) > p.stopped_vel:  # stop first, within the acceleration limits
+            v = math.copysign(max(0.0, abs(v0) - p.acc_x * dt), v0)
+            w = math.copysign(max(0.0, abs(w0) - p.acc_theta * dt), w0)
+            return self._checked(pose, v, w, cm, "stopping at the goal")
+        if goal_yaw is None:
+            return Command(0.0, 0.0, True, "goal reached", goal_reached=True)
+        err = float(angle_diff(goal_yaw, pose[2]))
+        if abs(err) <= p.yaw_goal_tolerance:
+            return Command(0.0, 0.0, True, "goal reached", goal_reached=True)
+        w = min(max(abs(err), p.min_rot), p.max_rot)
+        w = min(w, abs(w0) + p.acc_theta * dt, math.sqrt(2.0 * p.acc_theta * abs(err)))
+        w = max(w, p.min_rot) if abs(err) > p.yaw_goal_tolerance else w
+        return self._checked(pose, 0.0, math.copysign(w, err), cm, "rotating to the goal yaw")
+
+    def _checked(self, pose, v, w, cm, reason) -> Command:
+        p = self.p
+        n = max(2, int(np.ceil(abs(w) * (1.0 / p.controller_frequency) / 0.02)))
+        traj = rollout(pose, [v], [w], np.linspace(0.0, 1.0 / p.controller_frequency, n))
+        legal, _ = self.evaluate(traj, cm)
+        if not legal.all():
+            return Command(0.0, 0.0, False, f"blocked: {reason} would collide", blocked=True)
+        return Command(v, w, True, reason, trajectory=traj[0])

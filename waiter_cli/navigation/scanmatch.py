@@ -1,0 +1,150 @@
+"""2-D scan matching for mapping: point-to-line ICP against reference points.
+
+The reference (points of the map built so far, or of an earlier scan) gets a KD-tree and
+a normal per point (PCA of its ``k`` nearest neighbours). Each ICP iteration pairs every
+scan point with its nearest reference point within ``max_corr_dist`` (the distance shrinks
+over the iterations), minimises the point-to-line error with one Gauss-Newton step of the
+linearised rotation, and stops when the step is tiny. Correspondences farther than
+``2.5 x`` the median residual are dropped (robust to new, unmapped structure).
+
+The correction is a rigid transform of the world about the world origin::
+
+    p_aligned = R(dyaw) @ p + [dx, dy]
+
+:func:`correct_pose` applies it to a pose estimate.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .grid import LogOddsMap, OccupancyGrid, beam_endpoints, cell_to_world
+
+
+@dataclass
+class MatchResult:
+    dx: float
+    dy: float
+    dyaw: float
+    ok: bool
+    rmse: float = float("inf")
+    inlier_fraction: float = 0.0
+    iterations: int = 0
+    reason: str = ""
+
+    def __iter__(self):  # allows ``dx, dy, dyaw, ok = match(...)``
+        return iter((self.dx, self.dy, self.dyaw, self.ok))
+
+
+class ScanReference:
+    """Reference points with a KD-tree and per-point normals (reusable across scans)."""
+
+    def __init__(self, points, k: int = 6):
+        self.points = np.asarray(points, dtype=float).reshape(-1, 2)
+        self.tree = cKDTree(self.points)
+        k = min(k, len(self.points))
+        _, nn = self.tree.query(self.points, k=k)
+        nb = self.points[nn.reshape(len(self.points), -1)]
+        d = nb - nb.mean(axis=1, keepdims=True)
+        cov = np.einsum("nki,nkj->nij", d, d)
+        _, vecs = np.linalg.eigh(cov)
+        self.normals = vecs[:, :, 0]  # eigenvector of the smallest eigenvalue
+
+
+def scan_points(pose, ranges, angles, range_max: float, range_min: float = 0.0) -> np.ndarray:
+    """World end points of the valid returns (``range_min <= r < range_max``) of a scan
+    taken from the sensor pose ``(x, y, yaw)``."""
+    r = np.asarray(ranges, dtype=float)
+    a = np.asarray(angles, dtype=float)
+    ok = np.isfinite(r) & (r >= range_min) & (r < range_max)
+    return beam_endpoints(pose, r[ok], a[ok])
+
+
+def map_points(grid: OccupancyGrid | LogOddsMap, occupied_threshold: int = 65) -> np.ndarray:
+    """Centres of the occupied cells of a grid (or of a log-odds map's occupied cells)."""
+    if isinstance(grid, LogOddsMap):
+        grid = grid.to_occupancy()
+    return cell_to_world(np.argwhere(grid.data >= occupied_threshold), grid.origin, grid.resolution)
+
+
+def match(scan_points_world_guess, reference, max_iter: int = 40, max_corr_dist: float = 0.5,
+          min_corr_dist: float = 0.1, min_inlier_fraction: float = 0.5, max_rmse: float = 0.05,
+          max_correction: tuple[float, float] = (0.5, 0.5), tol: float = 1e-5) -> MatchResult:
+    """Align scan points (world frame, at the guessed pose) to ``reference`` (an (M, 2)
+    array or a :class:`ScanReference`). ``ok`` needs enough inliers, a small residual and a
+    correction within ``max_correction`` (metres, radians)."""
+    src = np.asarray(scan_points_world_guess, dtype=float).reshape(-1, 2)
+    ref = reference if isinstance(reference, ScanReference) else ScanReference(reference)
+    if len(src) < 10 or len(ref.points) < 10:
+        return MatchResult(0.0, 0.0, 0.0, False, reason="too few points")
+    R, t = np.eye(2), np.zeros(2)
+    corr = max_corr_dist
+    it, rmse, frac = 0, np.inf, 0.0
+    for it in range(1, max_iter + 1):
+        cur = src @ R.T + t
+        d, j = ref.tree.query(cur, distance_upper_bound=corr)
+        m = np.isfinite(d)
+        if m.sum() < 10:
+            return MatchResult(0.0, 0.0, 0.0, False, iterations=it, reason="too few correspondences")
+        med = np.median(d[m])
+        m &= d <= max(2.5 * med, 0.5 * min_corr_dist)
+        p, q, nrm = cur[m], ref.points[j[m]], ref.normals[j[m]]
+        # point-to-line residual n.(p' - q), p' = R_d (p - c) + c + tau, linearised in
+        # (dth, tau); the rotation pivots at the centroid c for conditioning
+        res = np.einsum("ij,ij->i", nrm, q - p)
+        c = p.mean(axis=0)
+        jac_c = np.column_stack([nrm[:, 1] * (p[:, 0] - c[0]) - nrm[:, 0] * (p[:, 1] - c[1]), nrm[:, 0], nrm[:, 1]])
+        A = jac_c.T @ jac_c + 1e-9 * np.eye(3)
+        dth, tx, ty = np.linalg.solve(A, jac_c.T @ res)
+        Rd = np.array([[np.cos(dth), -np.sin(dth)], [np.sin(dth), np.cos(dth)]])
+        td = c + np.array([tx, ty]) - Rd @ c  # rotation about c, then translation
+        R, t = Rd @ R, Rd @ t + td
+        rmse = float(np.sqrt(np.mean(res**2)))
+        frac = float(m.mean())
+        corr = max(min_corr_dist, 0.7 * corr)
+        if abs(dth) < tol and np.hypot(tx, ty) < tol:
+            break
+    cur = src @ R.T + t
+    d, _ = ref.tree.query(cur, distance_upper_bound=min_corr_dist)
+    inl = np.isfinite(d)
+    frac = float(inl.mean())
+    rmse = float(np.sqrt(np.mean(d[inl] ** 2))) if inl.any() else np.inf
+    dyaw = float(np.arctan2(R[1, 0], R[0, 0]))
+    ok, reason = True, ""
+    if frac < min_inlier_fraction:
+        ok, reason = False, f"inlier fraction {frac:.2f} < {min_inlier_fraction}"
+    elif rmse > max_rmse:
+        ok, reason = False, f"rmse {rmse:.3f} m > {max_rmse}"
+    elif np.hypot(*t) > max_correction[0] or abs(dyaw) > max_correction[1]:
+        ok, reason = False, "correction too large"
+    return MatchResult(float(t[0]), float(t[1]), dyaw, ok, rmse, frac, it, reason)
+
+
+def correct_pose(pose, result: MatchResult) -> np.ndarray:
+    """Apply a match correction to a pose ``(x, y, yaw)`` (unchanged if not ok)."""
+    pose = np.asarray(pose, dtype=float).copy()
+    if not result.ok:
+        return pose
+    c, s = np.cos(result.dyaw), np.sin(result.dyaw)
+    x, y = pose[0], pose[1]
+    pose[0], pose[1] = c * x - s * y + result.dx, s * x + c * y + result.dy
+    pose[2] = (pose[2] + result.dyaw + np.pi) % (2 * np.pi) - np.pi
+    return pose
+
+
+def match_scan_to_map(reference, pose_guess, ranges, angles, range_max: float, laser_pose=(0.0, 0.0, 0.0),
+                      **kw) -> tuple[np.ndarray, MatchResult]:
+    """Mapping helper: correct an odometry pose guess of the *base* by matching the scan
+    (taken by a laser at ``laser_pose`` on the base) against ``reference`` (points, a
+    :class:`ScanReference`, a grid or a log-odds map). Returns (corrected base pose, result)."""
+    if isinstance(reference, (OccupancyGrid, LogOddsMap)):
+        reference = map_points(reference)
+    base = np.asarray(pose_guess, dtype=float)
+    lx, ly, lt = laser_pose
+    c, s = np.cos(base[2]), np.sin(base[2])
+    sensor = (base[0] + c * lx - s * ly, base[1] + s * lx + c * ly, base[2] + lt)
+    res = match(scan_points(sensor, ranges, angles, range_max), reference, **kw)
+    return correct_pose(base, res), res
