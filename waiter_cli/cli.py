@@ -118,12 +118,47 @@ def run_trial_cmd(
 @app.command("map")
 @guarded
 def map_cmd(world: str = typer.Argument(..., help="world name or file (e.g. cafe)"),
-            out: Path = typer.Option(Path("results/maps"), "--out", "-o")):
+            out: Path = typer.Option(Path("results/maps"), "--out", "-o", help="folder for WORLD.pgm/.yaml/.png"),
+            seed: int = typer.Option(0, "--seed", help="seed of the LiDAR and odometry noise"),
+            scenario: Optional[str] = typer.Option(None, "--scenario", help="scenario whose sensors/physics "
+                                                   "to use (default: the world with default sensors)")):
     """Explore WORLD with the robot and build an occupancy map (ROS map_server files)."""
-    from waiter_cli.config.resolve import load_world
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    load_world(world)
-    _err("waiter map is not built yet (the navigation issue builds it)", 1)
+    from waiter_cli.config.resolve import load_scenario, load_world
+    from waiter_cli.runner.worker import quiet_fds
+
+    w = load_world(world)
+    scen = None
+    if scenario is not None:
+        scen, _ = load_scenario(scenario, Path.cwd() / "x")
+    if out.exists() and not out.is_dir():
+        _err(f"--out {out}: exists and is not a folder")
+    from waiter_cli.navigation.mapio import save_map
+    from waiter_cli.navigation.mapping import build_map, plot_map
+
+    console = Console(stderr=True)
+    progress = Progress(TextColumn("[bold]mapping " + w.name), BarColumn(), TextColumn("{task.fields[what]}"),
+                        TimeElapsedColumn(), console=console)
+    with progress:
+        task = progress.add_task("map", total=1.0, what="")
+        with quiet_fds():
+            res = build_map(w, scen, seed=seed,
+                            progress=lambda f, txt: progress.update(task, completed=f, what=txt))
+    out.mkdir(parents=True, exist_ok=True)
+    pgm, yml = save_map(res.grid, out / w.name)
+    png = out / f"{w.name}.png"
+    plot_map(res, png)
+    f, fo = res.f1, res.f1_observed
+    typer.echo(f"map {w.name}: {res.grid.width} x {res.grid.height} cells at {res.grid.resolution} m, "
+               f"{res.sim_s:.0f} s simulated, {res.reached}/{len(res.waypoints)} coverage waypoints reached")
+    typer.echo(f"occupied cells vs ground truth (1-cell tolerance): precision {f.precision:.3f} recall "
+               f"{f.recall:.3f} F1 {f.f1:.3f}; observed-only recall {fo.recall:.3f} F1 {fo.f1:.3f}")
+    typer.echo(f"trajectory error (estimate vs ground truth): final {1000 * res.final_error_m:.1f} mm / "
+               f"{res.final_yaw_error:.4f} rad, RMS {1000 * res.rms_error_m:.1f} mm, max {1000 * res.max_error_m:.1f} mm"
+               f" (odometry alone: final {1000 * res.odom_final_error_m:.0f} mm)")
+    typer.echo(f"wrote {pgm}, {yml}, {png}")
 
 
 @app.command("report")

@@ -7,6 +7,7 @@ import importlib
 from waiter_cli.campaigns.base import CampaignKind
 
 KINDS: dict[str, str] = {
+    "navigation": "waiter_cli.campaigns.navigation", "navigation_scenarios": "waiter_cli.campaigns.navigation_scenarios",
     "perception": "waiter_cli.campaigns.perception",
     "selftest": "waiter_cli.campaigns.selftest",
 }

@@ -11,7 +11,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from waiter_cli.config.world import Strict
+from waiter_cli.config.world import Strict, WorldObject
 
 
 class Pose2D(Strict):
@@ -118,3 +118,5 @@ class Scenario(Strict):
     tray: TraySetup | None = TraySetup()
     sensors: Sensors = Sensors()
     physics: Physics = Physics()
+    extra_objects: list[WorldObject] = Field(default_factory=list, description=(
+        "objects this scenario adds to its world (e.g. an obstacle that is not in the map)"))

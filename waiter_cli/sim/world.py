@@ -248,6 +248,8 @@ def build_world(client: int, scenario: Scenario, world: World, rng: np.random.Ge
                 settle: bool = True) -> SimWorld:
     """Create the scene of ``scenario`` in ``client`` (an empty, configured client)."""
     p.setPhysicsEngineParameter(fixedTimeStep=scenario.physics.timestep, physicsClientId=client)
+    if scenario.extra_objects:  # objects the scenario adds to its world, built like the world's own
+        world = world.model_copy(update={"objects": list(world.objects) + list(scenario.extra_objects)})
     bodies = _build_static(client, world)
 
     rj = draw_jitter(rng, scenario.robot.start_jitter)

@@ -1,0 +1,27 @@
+# Thesis Table 8: four test configurations x 5 runs (trial i runs configuration i // 5).
+# Each configuration's scenario sets the start pose (seeded jitter) and any object added
+# to the world that is not in the map. `--profile fast` runs 1.85 m/s and 2.5 rad/s.
+name: navigation_scenarios
+kind: navigation_scenarios
+description: goal between tables, goal too close to the wall, path at a table edge, added obstacle (Table 8)
+scenario: nav_cafe
+trials: 20
+seed: 2026
+profile: safe
+keep_artifacts: 50
+params:
+  runs_per_configuration: 5
+  configurations:
+    - name: goal between the tables
+      scenario: nav_between_tables
+      goal: {x: 0.45, y: -5.5, yaw: -1.5708}
+    - name: goal too close to the wall
+      scenario: nav_near_wall
+      goal: {x: 4.15, y: 2.0, yaw: 0.0}
+      expect: refuse
+    - name: path too close to the table edge
+      scenario: nav_table_edge
+      goal: {x: 3.6, y: -3.4, yaw: -1.5708}
+    - name: obstacle added in the path
+      scenario: nav_obstacle
+      goal: {x: -2.5, y: -2.0, yaw: -1.5708}

@@ -1,0 +1,229 @@
+"""Tables 7 and 8 of the navigation campaigns, their summaries and plots."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+T7_COLUMNS = ["goal_x", "goal_y", "goal_theta", "achieved_x", "achieved_y", "achieved_theta"]
+
+
+def _f(v, nd=3) -> str:
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        return "—" if v in (None, "") else str(v)
+    return "—" if not np.isfinite(f) else f"{f:.{nd}f}"
+
+
+def _vals(rows, key, only_pass=False):
+    out = [r.get(key) for r in rows if (r["status"] == "pass" or not only_pass)]
+    out = np.array([v for v in out if v is not None and v != ""], dtype=float)
+    return out[np.isfinite(out)]
+
+
+def _profile(resolved) -> str:
+    return resolved.get("campaign", {}).get("profile", "")
+
+
+def table7(rows: list[dict], resolved: dict) -> str:
+    head = ["test"] + T7_COLUMNS + ["pos_error_mm", "yaw_error_rad", "nav_time_s", "path_length_m", "collisions",
+                                    "status"]
+    lines = [f"Repeatability of one goal, achieved pose from the simulator's ground truth (thesis Table 7; "
+             f"profile {_profile(resolved)}):", "",
+             "| " + " | ".join(head) + " |", "|" + "---:|" * (len(head) - 1) + ":---|"]
+    for r in rows:
+        cells = [str(r["trial"] + 1)] + [_f(r.get(c), 4 if c.startswith("achieved") else 4) for c in T7_COLUMNS]
+        cells += [_f(r.get("pos_error_mm"), 1), _f(r.get("yaw_error_rad"), 4), _f(r.get("nav_time_s"), 1),
+                  _f(r.get("path_length_m"), 2), str(r.get("collisions", "—")), r["status"]]
+        lines.append("| " + " | ".join(cells) + " |")
+    s = table7_summary(rows)
+    lines += ["", f"Reached {s['reached']}/{s['trials']}, passed {s['pass']}/{s['trials']}, "
+              f"collisions {s['collisions']}. Position error mean {_f(s.get('pos_error_mm_mean'), 1)} mm "
+              f"(max {_f(s.get('pos_error_mm_max'), 1)}), yaw error mean {_f(s.get('yaw_error_rad_mean'), 4)} rad "
+              f"(max {_f(s.get('yaw_error_rad_max'), 4)}); thesis: 44.6 mm (max 74 mm), ~0.011 rad."]
+    try:
+        from waiter_cli.thesis import table
+
+        t = table("table7_navigation_repeatability")
+        e = [1000 * np.hypot(float(r["achieved_x"]) - float(r["goal_x"]), float(r["achieved_y"]) - float(r["goal_y"]))
+             for r in t]
+        lines.append(f"(The thesis's rows recomputed: mean {np.mean(e):.1f} mm, max {np.max(e):.1f} mm.)")
+    except Exception:  # the thesis tables are optional here
+        pass
+    fails = [r for r in rows if r["status"] != "pass"]
+    if fails:
+        lines += ["", "Failed trials:", ""] + [f"- trial {r['trial']}: {r['failure_stage']}: {r['failure_reason']}"
+                                               for r in fails]
+    return "\n".join(lines) + "\n"
+
+
+def table7_terminal(rows: list[dict], resolved: dict) -> str:
+    """One screen: the achieved poses and errors (the full table is in table.md)."""
+    head = ["test", "achieved_x", "achieved_y", "achieved_theta", "err_mm", "yaw_err", "time_s", "coll", "status"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---:|" * (len(head) - 1) + ":---|"]
+    for r in rows:
+        lines.append("| " + " | ".join([str(r["trial"] + 1), _f(r.get("achieved_x"), 4), _f(r.get("achieved_y"), 4),
+                                        _f(r.get("achieved_theta"), 4), _f(r.get("pos_error_mm"), 1),
+                                        _f(r.get("yaw_error_rad"), 4), _f(r.get("nav_time_s"), 1),
+                                        str(r.get("collisions", "")), r["status"]]) + " |")
+    full = table7(rows, resolved)
+    tail = full[full.index("Reached"):] if "Reached" in full else ""
+    return "\n".join(lines) + "\n\n" + tail
+
+
+def table7_summary(rows: list[dict]) -> dict:
+    out = {"trials": len(rows), "pass": sum(r["status"] == "pass" for r in rows),
+           "reached": sum(bool(r.get("reached")) for r in rows),
+           "collisions": int(sum(int(r.get("collisions") or 0) for r in rows))}
+    for k in ("pos_error_mm", "yaw_error_rad", "loc_error_mm", "nav_time_s", "path_length_m", "sim_per_wall"):
+        v = _vals([r for r in rows if r.get("reached")], k)
+        if len(v):
+            out[f"{k}_mean"], out[f"{k}_max"] = float(np.mean(v)), float(np.max(v))
+    return out
+
+
+def table8_summary(rows: list[dict]) -> dict:
+    out: dict = {}
+    for r in rows:
+        c = out.setdefault(r.get("configuration", "?"), {"tests": 0, "reached": 0, "refused": 0, "failed": 0,
+                                                          "as_expected": 0, "collisions": 0, "reasons": {}})
+        c["tests"] += 1
+        oc = r.get("outcome", "")
+        c["reached"] += oc == "reached"
+        c["refused"] += oc == "refused"
+        c["as_expected"] += r["status"] == "pass"
+        c["collisions"] += int(r.get("collisions") or 0)
+        if r["status"] != "pass":
+            c["failed"] += 1
+            key = f"{r['failure_stage']}: {r['failure_reason']}"
+            c["reasons"][key] = c["reasons"].get(key, 0) + 1
+    return out
+
+
+def table8(rows: list[dict], resolved: dict) -> str:
+    s = table8_summary(rows)
+    thesis = {}
+    try:
+        from waiter_cli.thesis import table
+
+        thesis = {r["configuration"]: r for r in table("table8_navigation_scenarios")}
+    except Exception:
+        pass
+    lines = [f"Navigation test configurations (thesis Table 8; profile {_profile(resolved)}):", "",
+             "| configuration | tests | goal reached | refused by the planner | failed | as expected | collisions "
+             "| failure stage: reason | thesis pass/fail |", "|:---|---:|---:|---:|---:|---:|---:|:---|:---|"]
+    for name, c in s.items():
+        reasons = "; ".join(f"{n}x {k}" for k, n in c["reasons"].items()) or "—"
+        t = thesis.get(name)
+        tt = f"{t['pass']}/{t['fail']}" if t else "—"
+        lines.append(f"| {name} | {c['tests']} | {c['reached']} | {c['refused']} | {c['failed']} | {c['as_expected']} "
+                     f"| {c['collisions']} | {reasons} | {tt} |")
+    lines += ["", "'as expected': the goal reached without contact, or (goal too close to the wall) the goal "
+              "refused by the global planner because it lies in the inflated zone, as the thesis requires.", "",
+              "| trial | configuration | outcome | status | collisions | pos_error_mm | nav_time_s | max_speed "
+              "| failure_stage | failure_reason |", "|---:|:---|:---|:---|---:|---:|---:|---:|:---|:---|"]
+    for r in rows:
+        lines.append(f"| {r['trial']} | {r.get('configuration', '')} | {r.get('outcome', '')} | {r['status']} | "
+                     f"{r.get('collisions', '')} | {_f(r.get('pos_error_mm'), 1)} | {_f(r.get('nav_time_s'), 1)} | "
+                     f"{_f(r.get('max_speed'), 2)} | {r['failure_stage']} | "
+                     f"{r['failure_reason'] or r.get('refusal_reason', '')} |")
+    return "\n".join(lines) + "\n"
+
+
+def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path, scatter: bool) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from waiter_cli.campaigns.navigation import load_nav_map
+    from waiter_cli.config.resolve import load_world
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    world = load_world(resolved["world"]["name"]) if "world" in resolved else load_world("cafe")
+    try:
+        grid = load_nav_map(resolved.get("params", {}).get("map", ""), world)
+    except Exception:
+        grid = None
+    arts = {}
+    d = Path(artifacts_dir)
+    if d.exists():
+        for f in sorted(d.glob("trial_*.npz")):
+            arts[int(f.stem.split("_")[1])] = np.load(f)
+    fig, ax = plt.subplots(figsize=(6, 11))
+    if grid is not None:
+        img = np.full(grid.data.shape, 0.6)
+        img[grid.data == 0] = 1.0
+        img[grid.data >= 65] = 0.0
+        x0, y0, x1, y1 = grid.bounds
+        ax.imshow(img, cmap="gray", origin="lower", extent=(x0, x1, y0, y1), vmin=0, vmax=1)
+    for obj in world.objects:  # table tops and added objects are not in the LiDAR map: outline them
+        if getattr(obj, "shape", "") == "table":
+            tt = world.table_types[obj.type]
+            r = tt.top_size[0] / 2
+            if tt.top == "round":
+                ax.add_patch(plt.Circle((obj.pose.x, obj.pose.y), r, fill=False, ec="tab:brown", lw=0.6, ls=":"))
+            else:
+                ax.add_patch(plt.Rectangle((obj.pose.x - r, obj.pose.y - tt.top_size[1] / 2), 2 * r, tt.top_size[1],
+                                           fill=False, ec="tab:brown", lw=0.6, ls=":"))
+    cmap = plt.get_cmap("tab10")
+    for r in rows:
+        a = arts.get(r["trial"])
+        if a is None:
+            continue
+        col = cmap(r["trial"] % 10)
+        if len(a["planned"]):
+            ax.plot(*a["planned"][:, :2].T, color=col, lw=0.8, ls="--")
+        if len(a["driven"]):
+            ax.plot(*a["driven"][:, :2].T, color=col, lw=1.2)
+        if r.get("configuration") is not None and len(a["driven"]) == 0:
+            pass
+    for r in rows:
+        if r.get("goal_x") is not None:
+            ax.plot(r["goal_x"], r["goal_y"], "r*", ms=7)
+    ax.set_title("map, planned (dashed) and driven (solid, ground truth) paths", fontsize=9)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    fig.tight_layout()
+    p = out_dir / "paths.png"
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    written.append(p)
+    if scatter and rows:
+        fig, ax = plt.subplots(figsize=(5, 5))
+        gx, gy, gt = rows[0]["goal_x"], rows[0]["goal_y"], rows[0]["goal_theta"]
+        ok = [r for r in rows if r.get("achieved_x") is not None]
+        dx = np.array([1000 * (r["achieved_x"] - gx) for r in ok])
+        dy = np.array([1000 * (r["achieved_y"] - gy) for r in ok])
+        th = np.array([r["achieved_theta"] for r in ok])
+        ax.quiver(dx, dy, np.cos(th), np.sin(th), color="tab:blue", scale=12, width=0.006, label="ours")
+        try:
+            from waiter_cli.thesis import table
+
+            t = table("table7_navigation_repeatability")
+            tx = [1000 * (float(r["achieved_x"]) - float(r["goal_x"])) for r in t]
+            ty = [1000 * (float(r["achieved_y"]) - float(r["goal_y"])) for r in t]
+            ax.plot(tx, ty, "o", color="tab:gray", mfc="none", label="thesis (Table 7)")
+        except Exception:
+            pass
+        ax.plot(0, 0, "r+", ms=14, mew=2, label="goal")
+        ax.quiver([0], [0], [np.cos(gt)], [np.sin(gt)], color="red", scale=12, width=0.004)
+        lim = max(80.0, float(np.max(np.abs(np.r_[dx, dy, 0]))) * 1.2)
+        ax.set_xlim(-lim, lim)
+        ax.set_ylim(-lim, lim)
+        ax.set_aspect("equal")
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("x - goal x (mm)")
+        ax.set_ylabel("y - goal y (mm)")
+        ax.legend(fontsize=8)
+        ax.set_title("achieved poses around the goal", fontsize=9)
+        fig.tight_layout()
+        p = out_dir / "achieved_poses.png"
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        written.append(p)
+    return written

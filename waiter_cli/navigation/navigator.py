@@ -1,0 +1,456 @@
+"""move_base on the simulated Phoebe: AMCL-like localisation, layered costmaps, Dijkstra/A*
+global planner, DWA local planner, replanning, a recovery behaviour and a timeout.
+
+The navigator reads only the robot's sensors (LiDAR scan, depth cloud, wheel odometry,
+PTU joint angles) and the static map; the simulator's ground truth is read by the caller
+for scoring only (``Navigator.truth`` records it for the plots, never for control).
+
+One control cycle (``controller_hz``, 10 Hz):
+
+1. wheel odometry from the wheel joint angles; a LiDAR scan when due (``lidar_hz``);
+2. localisation: the particle filter steps when the odometry moved 0.2 m / 0.2 rad
+   (AMCL's gating); between updates the pose is the last filter estimate composed with
+   the odometry since (AMCL's map->odom transform). Within ``refine_radius`` of the goal
+   the pose is also refined by point-to-line ICP of the scan against the map (the final
+   approach needs centimetre accuracy that a 500-particle filter alone does not give);
+3. costmaps: static layer (the map), a LiDAR obstacle layer (marked within 3.5 m, cleared
+   by ray tracing within 3.65 m), a depth-camera layer (cloud points between ``cloud_min_z``
+   and ``cloud_max_z``, i.e. above the floor up to the robot's height, so table tops count;
+   like a voxel layer it is not cleared by the LiDAR, whose rays pass under table tops),
+   inflated around the robot's footprint; the local costmap is a rolling window;
+4. the global path is replanned when a path cell inside the local window becomes
+   inscribed/lethal, or when DWA is blocked; after ``blocked_patience_s`` of being blocked
+   the recovery clears the obstacle layers farther than ``recovery_keep_m`` (ROS's
+   conservative reset), rotates in place if that is free, and replans; after
+   ``max_recoveries`` it gives up;
+5. DWA picks (v, w); the wheels get the command ramped within the acceleration limits at
+   every physics step (no slipping wheel on a velocity step).
+
+A contact between the robot and anything but the floor is a collision (counted as
+episodes; the trial is failed by the caller; the run is aborted after ``abort_contact_s``
+of continuous contact).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .costmap import INSCRIBED, PHOEBE_FOOTPRINT, Costmap, pad_polygon, points_in_polygon
+from .dwa import DWAParams, DWAPlanner, angle_diff
+from .grid import OccupancyGrid, beam_endpoints, ray_cells
+from .localisation import ParticleFilter
+from .planner import GOAL_TOO_CLOSE, PlanResult, path_length, plan
+from .scanmatch import ScanReference, map_points, match, scan_points
+
+
+@dataclass
+class NavParams:
+    max_vel_x: float = 0.35
+    max_rot: float = 1.0
+    acc_x: float = 1.5  # m/s^2: the robot's command ramp and DWA's dynamic window
+    acc_theta: float = 3.0
+    inflation_radius: float = 0.6
+    cost_scaling: float = 5.0
+    occdist_bias: float = 0.01
+    sim_time: float = 1.7
+    xy_goal_tolerance: float = 0.02
+    yaw_goal_tolerance: float = 0.02
+    planner: str = "dijkstra"
+    controller_hz: float = 10.0
+    lidar_hz: float = 10.0
+    camera_hz: float = 2.0
+    ptu_pan: float = 0.0
+    ptu_tilt: float = -0.5
+    obstacle_range: float = 3.5
+    raytrace_range: float = 3.65
+    cloud_min_z: float = 0.1
+    cloud_max_z: float = 1.2
+    particles: int = 500
+    pf_model: str = "product"
+    refine_radius: float = 1.0
+    timeout_s: float = 90.0
+    blocked_patience_s: float = 2.0
+    max_recoveries: int = 2
+    recovery_keep_m: float = 1.0
+    abort_contact_s: float = 1.0
+    start_sigma_xy: float = 0.15
+    start_sigma_yaw: float = 0.1
+    settle_s: float = 0.5
+
+    def dwa(self) -> DWAParams:
+        return DWAParams(max_vel_x=self.max_vel_x, max_rot=self.max_rot, acc_x=self.acc_x,
+                         acc_theta=self.acc_theta, sim_time=self.sim_time, occdist_bias=self.occdist_bias,
+                         xy_goal_tolerance=self.xy_goal_tolerance, yaw_goal_tolerance=self.yaw_goal_tolerance,
+                         controller_frequency=self.controller_hz)
+
+
+@dataclass
+class NavResult:
+    reached: bool
+    stage: str = ""
+    reason: str = ""
+    sim_s: float = 0.0
+    estimate: np.ndarray | None = None  # final pose estimate (map frame)
+    planned_path: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    planned_length_m: float = 0.0
+    driven: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # ground truth, for plots
+    estimates: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    collisions: int = 0
+    collided_with: list[str] = field(default_factory=list)
+    replans: int = 0
+    recoveries: int = 0
+    max_speed: float = 0.0
+    timings: dict[str, float] = field(default_factory=dict)
+
+
+def compose(a, b) -> np.ndarray:
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return np.array([a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], _wrap(a[2] + b[2])])
+
+
+def relative(a, b) -> np.ndarray:
+    """a^-1 * b."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return np.array([c * dx + s * dy, -s * dx + c * dy, _wrap(b[2] - a[2])])
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _ramp(cur: float, target: float, step: float) -> float:
+    return min(target, cur + step) if target >= cur else max(target, cur - step)
+
+
+class Navigator:
+    def __init__(self, sim, grid: OccupancyGrid, params: NavParams, rngs: dict, start_guess):
+        """``sim``: a SimWorld; ``rngs``: generators for 'lidar', 'camera', 'odometry', 'pf';
+        ``start_guess``: the pose the filter is initialised at (the scenario's start pose)."""
+        from waiter_cli.kinematics.phoebe import shared_kinematics
+        from waiter_cli.sim.contacts import robot_contacts
+        from waiter_cli.sim.odometry import WheelOdometry
+        from waiter_cli.sim.robot import WHEEL_RADIUS, WHEEL_SEPARATION, DriveLimits
+
+        self._contacts = robot_contacts
+        self.sim, self.grid, self.p, self.rngs = sim, grid, params, rngs
+        robot = sim.robot
+        robot.limits = DriveLimits(v_max=max(0.8, params.max_vel_x), v_min=-0.8,
+                                   w_max=max(robot.limits.w_max, params.max_rot), wheel_force=robot.limits.wheel_force)
+        robot.set_ptu(params.ptu_pan, params.ptu_tilt)
+        self.kin = shared_kinematics()
+        self.lidar = sim.make_lidar()
+        self.cam = sim.make_camera() if params.camera_hz > 0 else None
+        self.range_max = self.lidar.setup.range_max
+        T_bl = robot.link_pose_in_base("hokuyo_link")  # the robot's calibration (URDF)
+        self.laser = np.array([T_bl[0, 3], T_bl[1, 3], math.atan2(T_bl[1, 0], T_bl[0, 0])])
+        # odometry in its own frame (starts at 0): only its increments are used
+        self.odom = WheelOdometry(WHEEL_RADIUS, WHEEL_SEPARATION, sim.scenario.sensors.odometry.slip_sigma,
+                                  rngs["odometry"], start=(0.0, 0.0, 0.0), wheel_angles=robot.wheel_angles())
+        self.pf = ParticleFilter(grid, params.particles, rngs["pf"], laser_pose=self.laser, model=params.pf_model)
+        self.pf.init_pose(start_guess, [params.start_sigma_xy**2] * 2 + [params.start_sigma_yaw**2])
+        self.anchor = (np.asarray(start_guess, float)[:3].copy(), np.zeros(3))  # (map pose, odom pose)
+        self.static = Costmap.from_grid(grid, inflation_radius=params.inflation_radius,
+                                        cost_scaling=params.cost_scaling)
+        self.lidar_layer = Costmap.empty(self.static.shape, grid.resolution, self.static.origin)
+        self.cam_layer = np.zeros(self.static.shape, dtype=bool)
+        self.ref = ScanReference(surface_points(grid))
+        self.dwa = DWAPlanner(params.dwa())
+        self.self_filter = pad_polygon(PHOEBE_FOOTPRINT, 0.08)
+        self.t = 0.0
+        self.v = self.w = 0.0  # the ramped command on the wheels
+        self.scan = None
+        self.timings = {k: 0.0 for k in ("physics_s", "lidar_s", "camera_s", "localisation_s", "costmap_s",
+                                         "planning_s", "dwa_s")}
+        self.truth: list[tuple[float, float, float]] = []
+        self.est_log: list[np.ndarray] = []
+        self._in_contact = False
+        self.collisions, self.collided_with = 0, []
+        self._contact_t = 0.0
+        self.max_speed = 0.0
+        self.last_pose = self.anchor[0].copy()
+
+    # ------------------------------------------------------------------ sensing
+    def pose(self) -> np.ndarray:
+        return compose(self.anchor[0], relative(self.anchor[1], np.asarray(self.odom.pose)))
+
+    def _sense(self, cycle: int, goal) -> np.ndarray:
+        p = self.p
+        self.odom.update(*self.sim.robot.wheel_angles())
+        every = max(1, int(round(p.controller_hz / p.lidar_hz)))
+        new_scan = cycle % every == 0
+        if new_scan:
+            t0 = time.perf_counter()
+            self.scan = self.lidar.scan(self.sim.lidar_pose(), self.rngs["lidar"])
+            self.timings["lidar_s"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        odom = np.asarray(self.odom.pose)
+        if new_scan and self.pf.step(odom, self.scan, self.lidar.angles, self.range_max):
+            self.anchor = (self.pf.estimate().mean.copy(), odom.copy())
+        est = self.pose()
+        if new_scan and goal is not None and np.hypot(*(est[:2] - goal[:2])) < p.refine_radius:
+            est = self._refine(est, odom)
+        self.timings["localisation_s"] += time.perf_counter() - t0
+        self.last_pose = est
+        return est
+
+    def _refine(self, est, odom) -> np.ndarray:
+        c, s = math.cos(est[2]), math.sin(est[2])
+        lx, ly, lt = self.laser
+        sensor = (est[0] + c * lx - s * ly, est[1] + s * lx + c * ly, est[2] + lt)
+        pts = scan_points(sensor, self.scan, self.lidar.angles, min(self.range_max, 8.0))
+        res = match(pts, self.ref, max_corr_dist=0.15, max_correction=(0.12, 0.08))
+        if not res.ok:
+            return est
+        cr, sr = math.cos(res.dyaw), math.sin(res.dyaw)
+        new = np.array([cr * est[0] - sr * est[1] + res.dx, sr * est[0] + cr * est[1] + res.dy,
+                        _wrap(est[2] + res.dyaw)])
+        self.anchor = (new.copy(), odom.copy())
+        return new
+
+    def _update_costmaps(self, cycle: int, est) -> None:
+        p = self.p
+        t0 = time.perf_counter()
+        if self.scan is not None:
+            c, s = math.cos(est[2]), math.sin(est[2])
+            lx, ly, lt = self.laser
+            sensor = (est[0] + c * lx - s * ly, est[1] + s * lx + c * ly, est[2] + lt)
+            self._lidar_update(sensor)
+        self.timings["costmap_s"] += time.perf_counter() - t0
+        every = max(1, int(round(p.controller_hz / p.camera_hz))) if self.cam else 0
+        if self.cam and cycle % every == 0:
+            t0 = time.perf_counter()
+            frame = self.cam.capture(self.sim.camera_pose(), self.rngs["camera"])
+            pan, tilt = self.sim.robot.ptu_angles()
+            T = self.kin.camera_pose(pan, tilt)
+            pts = frame.points @ T[:3, :3].T + T[:3, 3]  # base_footprint frame
+            keep = (pts[:, 2] >= p.cloud_min_z) & (pts[:, 2] <= p.cloud_max_z)
+            keep &= np.hypot(pts[:, 0], pts[:, 1]) <= p.obstacle_range
+            pts = pts[keep]
+            pts = pts[~points_in_polygon(pts[:, :2], self.self_filter)]  # self filter (robot model)
+            c, s = math.cos(est[2]), math.sin(est[2])
+            wx, wy = est[0] + c * pts[:, 0] - s * pts[:, 1], est[1] + s * pts[:, 0] + c * pts[:, 1]
+            rc = self.static.world_to_cell(np.stack([wx, wy], -1))
+            ok = self.static._inb(rc)
+            self.cam_layer[rc[ok, 0], rc[ok, 1]] = True
+            self.timings["camera_s"] += time.perf_counter() - t0
+
+    def _lidar_update(self, sensor) -> None:
+        """The LiDAR obstacle layer (ROS obstacle layer): clear the cells along every beam
+        up to ``raytrace_range`` (the end cell kept), mark returns within ``obstacle_range``."""
+        p, lay = self.p, self.lidar_layer
+        r = np.asarray(self.scan, dtype=float)
+        a = self.lidar.angles
+        hit = np.isfinite(r) & (r < self.range_max)
+        lengths = np.minimum(np.where(hit, r, self.range_max), p.raytrace_range)
+        flat = lay.obstacles.reshape(-1)
+        flat[ray_cells(lay.shape, (*lay.origin, 0.0), lay.resolution, sensor, a, lengths, lay.resolution)] = False
+        mark = hit & (r <= p.obstacle_range)
+        lay.mark_points(beam_endpoints(sensor, r[mark], a[mark]))
+
+    def obstacles(self) -> np.ndarray:
+        return self.lidar_layer.obstacles | self.cam_layer
+
+    def local_costmap(self, est) -> Costmap:
+        t0 = time.perf_counter()
+        res = self.static.resolution
+        n = int(round(self.dwa.p.local_window / res))
+        c0 = self.static.world_to_cell(est[:2])
+        H, W = self.static.shape
+        r0, q0 = int(np.clip(c0[0] - n // 2, 0, max(0, H - n))), int(np.clip(c0[1] - n // 2, 0, max(0, W - n)))
+        sl = (slice(r0, r0 + n), slice(q0, q0 + n))
+        origin = (self.static.origin[0] + q0 * res, self.static.origin[1] + r0 * res)
+        cm = Costmap(self.static.static[sl], res, origin, obstacles=self.obstacles()[sl],
+                     inscribed_radius=self.static.inscribed_radius, inflation_radius=self.p.inflation_radius,
+                     cost_scaling=self.p.cost_scaling)
+        self.timings["costmap_s"] += time.perf_counter() - t0
+        return cm
+
+    def global_plan(self, start_xy, goal_xy) -> PlanResult:
+        t0 = time.perf_counter()
+        cm = Costmap(self.static.static, self.static.resolution, self.static.origin, obstacles=self.obstacles(),
+                     inscribed_radius=self.static.inscribed_radius, inflation_radius=self.p.inflation_radius,
+                     cost_scaling=self.p.cost_scaling)
+        r = plan(cm, start_xy, goal_xy, self.p.planner)
+        self.timings["planning_s"] += time.perf_counter() - t0
+        return r
+
+    # ------------------------------------------------------------------ acting
+    def _actuate(self, v_cmd: float, w_cmd: float, period: float) -> bool:
+        """Run the physics for one control period; returns False if contact lasted too long."""
+        t0 = time.perf_counter()
+        sim, dt = self.sim, self.sim.time_step
+        n = max(1, int(round(period / dt)))
+        dv, dw = self.p.acc_x * dt, self.p.acc_theta * dt
+        for i in range(n):
+            self.v, self.w = _ramp(self.v, v_cmd, dv), _ramp(self.w, w_cmd, dw)
+            sim.robot.drive(self.v, self.w)
+            sim.step(1)
+            if i % 4 == 3 or i == n - 1:
+                self._check_contacts(4 * dt)
+        self.t += n * dt
+        self.timings["physics_s"] += time.perf_counter() - t0
+        x, y, yaw = sim.robot.base_pose()
+        if self.truth:
+            px, py, _ = self.truth[-1]
+            self.max_speed = max(self.max_speed, math.hypot(x - px, y - py) / (n * dt))
+        self.truth.append((x, y, yaw))
+        return self._contact_t < self.p.abort_contact_s
+
+    def _check_contacts(self, dt: float) -> None:
+        cs = self._contacts(self.sim.client, self.sim.robot, self.sim.bodies, ignore=("floor",))
+        if cs:
+            if not self._in_contact:
+                self.collisions += 1
+                for c in cs:
+                    if c.other not in self.collided_with:
+                        self.collided_with.append(c.other)
+            self._contact_t += dt
+        else:
+            self._contact_t = 0.0
+        self._in_contact = bool(cs)
+
+    def stop(self, seconds: float | None = None) -> None:
+        """Ramp down to rest and let the robot settle (braked)."""
+        seconds = self.p.settle_s if seconds is None else seconds
+        period = 1.0 / self.p.controller_hz
+        for _ in range(max(1, int(round(seconds / period)))):
+            self._actuate(0.0, 0.0, period)
+        self.odom.update(*self.sim.robot.wheel_angles())
+
+    # ------------------------------------------------------------------ main loop
+    def go_to(self, goal) -> NavResult:
+        p = self.p
+        goal = np.asarray(goal, dtype=float)
+        period = 1.0 / p.controller_hz
+        cycle = 0
+        est = self._sense(cycle, goal)
+        self._update_costmaps(cycle, est)
+        first = self.global_plan(est[:2], goal[:2])
+        if not first.ok:
+            stage = "global_planner"
+            return self._result(False, stage, f"goal refused: {first.reason}" if first.reason == GOAL_TOO_CLOSE
+                                else f"no global plan: {first.reason}", first)
+        path, planned = first.path, first
+        replans = recoveries = 0
+        blocked_since = None
+        self.dwa.reset()
+        while True:
+            if self.t > p.timeout_s:
+                self.stop()
+                return self._result(False, "timeout", f"goal not reached within {p.timeout_s:.0f} s", planned,
+                                    replans, recoveries)
+            cm = self.local_costmap(est)
+            # replan when the path through the local window became blocked
+            if self._path_blocked(path, cm, est):
+                r = self.global_plan(est[:2], goal[:2])
+                replans += 1
+                if r.ok:
+                    path = r.path
+                    self.dwa.reset()
+            t0 = time.perf_counter()
+            cmd = self.dwa.compute(est, (self.v, self.w), path, cm, float(goal[2]))
+            self.timings["dwa_s"] += time.perf_counter() - t0
+            if cmd.goal_reached:
+                self.stop()
+                est = self._sense(cycle + 1, goal)
+                return self._result(True, "", "", planned, replans, recoveries)
+            if cmd.blocked:
+                blocked_since = self.t if blocked_since is None else blocked_since
+                if self.t - blocked_since >= p.blocked_patience_s:
+                    if recoveries >= p.max_recoveries:
+                        self.stop()
+                        return self._result(False, "local_planner", f"blocked ({cmd.reason}) after {recoveries} "
+                                            f"recoveries", planned, replans, recoveries)
+                    recoveries += 1
+                    ok = self._recover(est, goal)
+                    est = self.last_pose
+                    r = self.global_plan(est[:2], goal[:2])
+                    replans += 1
+                    if r.ok:
+                        path = r.path
+                    elif not ok:
+                        self.stop()
+                        return self._result(False, "recovery", f"no path after recovery: {r.reason}", planned,
+                                            replans, recoveries)
+                    blocked_since = None
+                    self.dwa.reset()
+            else:
+                blocked_since = None
+            if not self._actuate(cmd.v, cmd.w, period):
+                self.stop()
+                return self._result(False, "collision", "robot stuck in contact with " +
+                                    ", ".join(self.collided_with), planned, replans, recoveries)
+            cycle += 1
+            est = self._sense(cycle, goal)
+            self._update_costmaps(cycle, est)
+            self.est_log.append(est)
+
+    def _path_blocked(self, path, cm: Costmap, est) -> bool:
+        if len(path) < 2:
+            return False
+        d = np.hypot(*(path - est[:2]).T)
+        i = int(np.argmin(d))
+        ahead = path[i:]
+        ahead = ahead[np.hypot(*(ahead - est[:2]).T) < 0.5 * self.dwa.p.local_window - 0.1]
+        if len(ahead) == 0:
+            return False
+        return bool((cm.cost_at(ahead) >= INSCRIBED).any())
+
+    def _recover(self, est, goal) -> bool:
+        """Conservative reset of the obstacle layers beyond ``recovery_keep_m``, then an
+        in-place rotation (one turn) if the footprint stays free; returns True if it rotated."""
+        H, W = self.static.shape
+        rr, cc = np.mgrid[0:H, 0:W]
+        res = self.static.resolution
+        x = self.static.origin[0] + (cc + 0.5) * res
+        y = self.static.origin[1] + (rr + 0.5) * res
+        far = np.hypot(x - est[0], y - est[1]) > self.p.recovery_keep_m
+        self.lidar_layer.obstacles &= ~far
+        self.cam_layer &= ~far
+        self.stop(0.3)
+        cm = self.local_costmap(self.last_pose)
+        poses = np.array([[est[0], est[1], est[2] + a] for a in np.linspace(0, 2 * np.pi, 24)])
+        legal, _ = self.dwa.evaluate(poses, cm)
+        if not legal.all():
+            return False
+        period = 1.0 / self.p.controller_hz
+        turned, last = 0.0, self.last_pose[2]
+        cycle = 0
+        while turned < 2 * np.pi - 0.1:
+            self._actuate(0.0, min(self.p.max_rot, 1.0), period)
+            cycle += 1
+            e = self._sense(cycle, None)
+            self._update_costmaps(cycle, e)
+            turned += abs(float(angle_diff(e[2], last)))
+            last = e[2]
+            if self.t > self.p.timeout_s:
+                break
+        self.stop(0.3)
+        self._sense(cycle + 1, None)
+        return True
+
+    def _result(self, reached, stage, reason, planned: PlanResult, replans=0, recoveries=0) -> NavResult:
+        return NavResult(reached, stage, reason, self.t, self.last_pose.copy(), planned.path, planned.length_m,
+                         np.array(self.truth).reshape(-1, 3), np.array(self.est_log).reshape(-1, 3),
+                         self.collisions, list(self.collided_with), replans, recoveries, self.max_speed,
+                         dict(self.timings))
+
+
+def surface_points(grid: OccupancyGrid, occupied_threshold: int = 65) -> np.ndarray:
+    """Centres of the occupied cells next to a known-free cell (4-neighbourhood): the
+    surfaces the LiDAR sees. Matching against the inside of thick walls would let a scan
+    that is one cell too deep fit just as well."""
+    occ = grid.data >= occupied_threshold
+    free = (grid.data >= 0) & ~occ
+    pad = np.pad(free, 1)
+    near_free = pad[:-2, 1:-1] | pad[2:, 1:-1] | pad[1:-1, :-2] | pad[1:-1, 2:]
+    return grid.cell_to_world(np.argwhere(occ & near_free))
+
+
+def driven_length(truth: np.ndarray) -> float:
+    return path_length(truth[:, :2]) if len(truth) > 1 else 0.0
