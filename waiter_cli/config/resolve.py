@@ -180,6 +180,14 @@ def validate_any(path: Path) -> str:
     if "kind" in data:
         load_campaign(str(path))
         return "campaign"
+    if "image" in data and "resolution" in data:  # a ROS map_server map (from waiter map)
+        from waiter_cli.navigation.mapio import load_map
+
+        try:
+            load_map(Path(path))
+        except (OSError, ValueError, KeyError) as exc:
+            raise UserError(f"{path}: not a readable map_server map: {exc}") from None
+        return "map"
     if "interior" in data or "table_types" in data or "objects" in data:
         load_world(str(path))
         return "world"
