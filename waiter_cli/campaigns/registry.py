@@ -8,6 +8,7 @@ from waiter_cli.campaigns.base import CampaignKind
 
 KINDS: dict[str, str] = {
     "navigation": "waiter_cli.campaigns.navigation", "navigation_scenarios": "waiter_cli.campaigns.navigation_scenarios",
+    "manipulation": "waiter_cli.campaigns.manipulation",
     "perception": "waiter_cli.campaigns.perception",
     "selftest": "waiter_cli.campaigns.selftest",
 }

@@ -1,0 +1,72 @@
+"""Manipulation benchmark: wall time of one trial split into perception, IK, planning and
+execution, and planning-time medians per OMPL planner on the pick's planning problem
+(down pose -> pre-grasp of Tray1, in the planning scene).
+
+    python benchmarks/manipulation.py [--trials 2] [--repeats 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+
+def trial_split(trials: int) -> None:
+    from waiter_cli.config.resolve import load_campaign
+    from waiter_cli.runner.worker import quiet_fds, run_one
+
+    res = load_campaign("manipulation")
+    total = res.params.configurations[0].trials
+    for i in [0, total][:trials] + list(range(1, max(0, trials - 2) + 1)):
+        with quiet_fds():
+            row, _ = run_one(res, i)
+        plan, ik, per, ex = (row.get(k, 0.0) for k in ("plan_s", "ik_s", "perception_s", "exec_s"))
+        print(f"trial {i:3d} {row['configuration']}: {row['status']:4s} wall {row['wall_s']:.2f} s = perception "
+              f"{per:.2f} + IK/candidates {ik:.2f} + planning {plan:.2f} + execution {ex:.2f} (+ setup) "
+              f"{row.get('failure_stage', '')}")
+
+
+def planner_medians(repeats: int) -> None:
+    from waiter_cli.config.resolve import load_scenario
+    from waiter_cli.kinematics.phoebe import DOWN_RIGHT, mirror_right_to_left
+    from waiter_cli.manipulation import kinematics as K
+    from waiter_cli.manipulation.planner import PLANNERS, plan, seed_ompl
+    from waiter_cli.manipulation.sim_scene import PlanningScene
+    from waiter_cli.paths import REPO_ROOT
+
+    seed_ompl(1)
+    scen, world = load_scenario("cafe_manipulation", REPO_ROOT / "campaigns" / "_.yaml")
+    st = scen.robot.start
+    T = np.eye(4)
+    T[:3, 3] = (scen.tray.pose.x, scen.tray.pose.y, world.surface_height(scen.tray.table))
+    ps = PlanningScene(world, (st.x, st.y, st.yaw), "tray1.urdf", T)
+    ar, al = K.arm_model("right"), K.arm_model("left")
+    T_r, T_l = K.dual_grasp_targets((0.5, -0.224, 0.692), (0.5, 0.224, 0.692), "horizontal")
+    q = ar.ik(K.offset_pose(T_r, (-0.054, 0, 0)), None, np.random.default_rng(0), restarts=20).q
+    start = np.concatenate([DOWN_RIGHT, mirror_right_to_left(DOWN_RIGHT)])
+    goal = np.concatenate([q, mirror_right_to_left(q)])
+    lo, hi = np.concatenate([ar.lower, al.lower]), np.concatenate([ar.upper, al.upper])
+    for name in PLANNERS:
+        times, lengths, ok = [], [], 0
+        for _ in range(repeats):
+            r = plan(start, goal, lo, hi, ps.checker("both"), name, 5.0, 0.01)
+            times.append(r.plan_s + r.simplify_s)
+            ok += r.ok
+            lengths.append(r.length)
+        print(f"{name:10s} 14-D: solved {ok}/{repeats}, planning time median {statistics.median(times):.3f} s "
+              f"(max {max(times):.3f}), path length median {statistics.median(lengths):.2f} rad")
+    ps.close()
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--trials", type=int, default=2)
+    ap.add_argument("--repeats", type=int, default=5)
+    a = ap.parse_args()
+    t0 = time.perf_counter()
+    planner_medians(a.repeats)
+    trial_split(a.trials)
+    print(f"total {time.perf_counter() - t0:.1f} s")

@@ -1,0 +1,115 @@
+"""Manipulation in simulation: planning scene, dense re-check of a planned path, grasp
+failures from a wrong perceived position, a lifted tray within the tilt bound (one trial)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from waiter_cli.config.resolve import load_scenario
+from waiter_cli.kinematics.phoebe import DOWN_RIGHT, mirror_right_to_left
+from waiter_cli.manipulation import kinematics as K
+from waiter_cli.manipulation.params import ManipulationParams
+from waiter_cli.manipulation.planner import plan, seed_ompl
+from waiter_cli.manipulation.sim_scene import PlanningScene
+from waiter_cli.paths import REPO_ROOT
+from waiter_cli.sim.client import open_client
+from waiter_cli.sim.world import build_world
+
+ORIGIN = REPO_ROOT / "campaigns" / "_.yaml"
+SMALL = {"sensors": {"camera": {"width": 320, "height": 240}}}
+
+
+def _scene(model="tray1"):
+    scen, world = load_scenario({"extends": "cafe_manipulation", "tray": {"model": model, "jitter": {"xy": 0.0, "yaw_deg": 0.0}},
+                                 "robot": {"start_jitter": {"xy": 0.0, "yaw_deg": 0.0}}, **SMALL}, ORIGIN)
+    return scen, world
+
+
+def _tray_world_pose(scen, world):
+    T = np.eye(4)
+    T[:3, 3] = (scen.tray.pose.x, scen.tray.pose.y, world.surface_height(scen.tray.table))
+    return T
+
+
+def test_planned_path_is_collision_free_when_rechecked_densely():
+    seed_ompl(11)
+    scen, world = _scene()
+    st = scen.robot.start
+    ps = PlanningScene(world, (st.x, st.y, st.yaw), "tray1.urdf", _tray_world_pose(scen, world))
+    try:
+        ar = K.arm_model("right")
+        T_r, _ = K.dual_grasp_targets((0.5, -0.224, 0.692), (0.5, 0.224, 0.692), "horizontal")
+        res = ar.ik(K.offset_pose(T_r, (-0.054, 0, 0)), None, np.random.default_rng(0), restarts=20)
+        assert res.ok and ps.valid(res.q, mirror_right_to_left(res.q))
+        out = plan(DOWN_RIGHT, res.q, ar.lower, ar.upper, ps.checker("mirror"), "RRTConnect", 3.0, 0.005)
+        assert out.ok, out.reason
+        ok, bad = ps.path_valid(out.path, "mirror", max_step=0.005)
+        assert ok, f"collision at dense index {bad}"
+    finally:
+        ps.close()
+
+
+def test_scene_detects_a_gripper_inside_the_tray():
+    scen, world = _scene()
+    st = scen.robot.start
+    ps = PlanningScene(world, (st.x, st.y, st.yaw), "tray1.urdf", _tray_world_pose(scen, world))
+    try:
+        ar = K.arm_model("right")
+        # the ee at the tray's wall top: must collide with the tray
+        res = ar.ik(K.grasp_pose((0.5 - 0.0, -0.175, 0.66), "horizontal"), None, np.random.default_rng(0), restarts=20)
+        assert res.ok
+        assert any("tray" in h for h in ps.collisions(res.q, mirror_right_to_left(res.q)))
+    finally:
+        ps.close()
+
+
+def _pick_with(handle_shift, model="tray1"):
+    from waiter_cli.manipulation.pick import PickPlace
+
+    seed_ompl(5)
+    scen, world = _scene(model)
+    params = ManipulationParams.model_validate({"configurations": [{"name": "T", "scenario": "cafe", "trials": 1}]})
+    with open_client() as client:
+        sim = build_world(client, scen, world, None)
+        h = sim.handles_in_base()
+        st = scen.robot.start
+        ps = PlanningScene(world, (st.x, st.y, st.yaw), None, None)
+        try:
+            out = PickPlace(sim, ps, params, np.random.default_rng(0)).run(h["right"] + handle_shift,
+                                                                        h["left"] + handle_shift)
+        finally:
+            ps.close()
+    return out
+
+
+def test_grasp_on_a_tray_2cm_off_the_perceived_position_fails():
+    out = _pick_with(np.array([0.02, 0.0, 0.0]))
+    assert out.status == "fail"
+    assert out.stage in ("handle_collision", "grasp"), (out.stage, out.reason)
+
+
+def test_campaign_trial_lifts_the_tray_level(tmp_path):
+    """One Tray1 trial through the campaign kind (perception -> pick -> place)."""
+    from waiter_cli.config.resolve import load_campaign
+    from waiter_cli.runner.worker import quiet_fds, run_one
+
+    f = tmp_path / "m.yaml"
+    f.write_text("""\
+name: mt
+kind: manipulation
+scenario: cafe_manipulation
+trials: 1
+seed: 7
+params:
+  configurations:
+    - {name: Tray1, scenario: {extends: cafe_manipulation, sensors: {camera: {width: 320, height: 240}}}, trials: 1}
+""")
+    with quiet_fds():
+        row, arts = run_one(load_campaign(str(f)), 0)
+    assert row["configuration"] == "Tray1"
+    assert row["status"] == "pass", (row["failure_stage"], row["failure_reason"])
+    assert row["max_tilt_deg"] <= 3.0
+    assert 0.05 <= row["lift_height_m"] <= 0.08
+    carry = np.isin(arts["stage"], ["lift", "hold", "place"])
+    assert np.max(arts["tilt"][carry]) <= 3.0

@@ -1,0 +1,169 @@
+"""``manipulation``: lift the tray with both arms, keep it level, set it down (thesis Table 6).
+
+One campaign, several configurations (Tray1, Tray2): ``params.configurations`` lists them
+in order with a scenario and a trial count each; trial i runs the configuration whose
+range contains i (Tray1: 0..29, Tray2: 30..59 by default) and its row names it in
+``configuration``. A trial: build the configuration's world (seeded base-pose and tray
+jitter), LookAtTheTray (PTU 0, -0.7), capture k depth frames, ``locate_handles``, and drive
+the pick with the DETECTED handle points (never ground truth) through
+``waiter_cli.manipulation.pick``. OMPL is seeded per trial (``stream_seed('planner')``) in
+a fresh process per trial, so the same seed gives the same row.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
+from waiter_cli.config.loader import deep_merge
+from waiter_cli.manipulation.params import DEFAULT_CONFIGURATIONS, PROFILES, ManipulationParams, profile_dict
+
+HANDLE_STYLE_PERCEPTION = "bridge"
+
+
+def _load_config_scenario(ref, origin: Path):
+    from waiter_cli.config.resolve import load_scenario
+
+    return load_scenario(ref, origin)
+
+
+def configuration_for(params: ManipulationParams, trial: int):
+    """(configuration, index within it) of a campaign trial; trials past the last range wrap."""
+    total = sum(c.trials for c in params.configurations)
+    i = trial % total
+    for c in params.configurations:
+        if i < c.trials:
+            return c, i
+        i -= c.trials
+    raise AssertionError
+
+
+class Manipulation(CampaignKind):
+    name = "manipulation"
+    description = "dual-arm tray pick and place, Tray1 and Tray2 (thesis Table 6)"
+    profiles = tuple(PROFILES)
+    default_profile = "default"
+    fresh_process = True  # OMPL's global RNG is seeded once per process, before any OMPL object
+    params_model = ManipulationParams
+
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None) -> ManipulationParams:
+        from waiter_cli.campaigns.perception import HANDLE_STYLE_OVERRIDES
+        from waiter_cli.config.resolve import tray_catalogue
+        from waiter_cli.perception.params import PerceptionParams
+        from waiter_cli.perception.params import profile_dict as perception_profile
+
+        merged = deep_merge(profile_dict(profile), {"configurations": DEFAULT_CONFIGURATIONS})
+        merged = deep_merge(merged, {k: v for k, v in overrides.items() if k != "pipelines"})
+        if "configurations" in overrides:
+            merged["configurations"] = overrides["configurations"]
+        params = ManipulationParams.model_validate(merged)
+        pipelines = {}
+        for c in params.configurations:
+            scen, _ = _load_config_scenario(c.scenario, Path.cwd() / "campaigns" / "_.yaml")
+            pipe = perception_profile(profile)
+            style = tray_catalogue().get(scen.tray.model, {}).get("handle_style") if scen.tray else None
+            if profile == "default":
+                pipe = deep_merge(pipe, HANDLE_STYLE_OVERRIDES.get(style, {}))
+            pipe = deep_merge(pipe, params.perception_overrides)
+            pipelines[c.name] = PerceptionParams.model_validate(pipe).model_dump(mode="json")
+        return params.model_copy(update={"pipelines": pipelines})
+
+    # ------------------------------------------------------------------- trial
+    def run_trial(self, ctx: TrialContext) -> TrialResult:
+        from waiter_cli.manipulation.planner import seed_ompl
+
+        seeded = seed_ompl(ctx.stream_seed("planner"))
+        p: ManipulationParams = ctx.params
+        conf, _ = configuration_for(p, ctx.trial)
+        scen, world = _load_config_scenario(conf.scenario, Path(ctx.resolved.source))
+        t0 = time.perf_counter()
+        out = self._trial(ctx, p, conf, scen, world)
+        out.metrics["ompl_seeded"] = int(seeded)
+        out.metrics["trial_wall_s"] = round(time.perf_counter() - t0, 3)
+        out.metrics = {"configuration": conf.name, **out.metrics}
+        return out
+
+    def _trial(self, ctx, p, conf, scen, world) -> TrialResult:
+        from waiter_cli.kinematics.phoebe import shared_kinematics
+        from waiter_cli.manipulation.pick import PickPlace
+        from waiter_cli.manipulation.sim_scene import PlanningScene
+        from waiter_cli.perception.params import PerceptionParams
+        from waiter_cli.perception.pipeline import average_readings, locate_handles
+        from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
+        from waiter_cli.sim.client import open_client
+        from waiter_cli.sim.world import build_world
+
+        m: dict[str, Any] = {}
+        t0 = time.perf_counter()
+        pipe = PerceptionParams.model_validate(p.pipelines[conf.name])
+        with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
+            sim = build_world(client, scen, world, ctx.rng("placement"))
+            sim.robot.set_ptu(p.ptu["pan"], p.ptu["tilt"])
+            sim.step(int(round(p.ptu_settle_s / scen.physics.timestep)))
+            kin = shared_kinematics()
+            cam = DepthCamera(client, scen.sensors.camera)
+            cam_rng, ransac_rng = ctx.rng("camera"), ctx.rng("ransac")
+            results = []
+            for _ in range(pipe.readings.k):
+                frame = cam.capture(camera_pose_world(sim), cam_rng)
+                pts = to_frame(frame.points, kin.camera_pose(*sim.robot.ptu_angles()))
+                results.append(locate_handles(pts, pipe, ransac_rng))
+            est = average_readings(results) if len(results) > 1 else results[0]
+            actual = sim.handles_in_base()
+            m["perception_s"] = round(time.perf_counter() - t0, 4)
+            bx, by, byaw = sim.robot.base_pose()
+            st = scen.robot.start
+            m["base_err_x_mm"] = round(1000 * (bx - st.x), 3)
+            m["base_err_y_mm"] = round(1000 * (by - st.y), 3)
+            m["base_err_yaw_deg"] = round(float(np.degrees(byaw - st.yaw)), 4)
+            if not est.found:
+                return TrialResult("fail", m, "perception", f"handles not found ({est.reason})")
+            for side in ("left", "right"):
+                m[f"{side}_handle_err_mm"] = round(1000 * float(np.linalg.norm(getattr(est, side) - actual[side])), 3)
+            scene = PlanningScene(world, (st.x, st.y, st.yaw), None, None)
+            try:
+                pick = PickPlace(sim, scene, p, ctx.rng("ik"))
+                outcome = pick.run(est.right, est.left)
+            finally:
+                scene.close()
+        m.update({k: (round(v, 5) if isinstance(v, float) else v) for k, v in outcome.metrics.items()})
+        m["plan_s"] = round(m.get("plan_s", 0.0), 4)
+        m["plan_length_rad"] = round(m.get("plan_length_rad", 0.0), 4)
+        m["planner"] = p.planner.name
+        m.setdefault("lift_height_m", float("nan"))
+        m.setdefault("max_tilt_deg", 0.0)
+        mon = outcome.monitor
+        arts = {}
+        if mon is not None and mon.t:
+            arts = {"t": np.asarray(mon.t), "tilt": np.asarray(mon.tilt), "z": np.asarray(mon.z),
+                    "roll": np.asarray(mon.roll), "pitch": np.asarray(mon.pitch),
+                    "stage": np.asarray(mon.stage)}
+        return TrialResult(outcome.status, m, outcome.stage, outcome.reason, arts)
+
+    # ------------------------------------------------------------------ output
+    def tables(self, rows: list[dict], resolved: dict) -> str:
+        from waiter_cli.campaigns.manipulation_report import manipulation_tables
+
+        return manipulation_tables(rows, resolved)
+
+    def terminal_table(self, rows: list[dict], resolved: dict) -> str:
+        from waiter_cli.campaigns.manipulation_report import table6
+
+        return table6(rows, resolved)
+
+    def plots(self, rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
+        from waiter_cli.campaigns.manipulation_report import manipulation_plots
+
+        return manipulation_plots(rows, out_dir, artifacts_dir)
+
+    def summary(self, rows: list[dict]) -> dict[str, Any]:
+        from waiter_cli.campaigns.manipulation_report import manipulation_summary
+
+        return manipulation_summary(rows)
+
+
+KIND = Manipulation()

@@ -1,0 +1,143 @@
+"""Table 6 of the manipulation campaign, per-trial rows, summary and plots."""
+
+from __future__ import annotations
+
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import numpy as np
+
+THESIS = {"Tray1": (30, 24), "Tray2": (30, 17)}
+
+
+def _by_config(rows):
+    out = defaultdict(list)
+    for r in rows:
+        out[r.get("configuration", "?")].append(r)
+    return out
+
+
+def _num(r, k):
+    try:
+        v = float(r.get(k))
+    except (TypeError, ValueError):
+        return np.nan
+    return v
+
+
+def table6(rows: list[dict], resolved: dict) -> str:
+    lines = ["| configuration | tests | pass | fail | thesis pass | failure stage: reason | count |",
+             "|:---|---:|---:|---:|---:|:---|---:|"]
+    for conf, rs in _by_config(rows).items():
+        n, npass = len(rs), sum(r["status"] == "pass" for r in rs)
+        th = THESIS.get(conf)
+        th_s = f"{th[1]}/{th[0]}" if th else "—"
+        fails = Counter((r.get("failure_stage") or r["status"], _generic(r.get("failure_reason", "")))
+                        for r in rs if r["status"] != "pass")
+        first = True
+        if not fails:
+            lines.append(f"| {conf} | {n} | {npass} | {n - npass} | {th_s} | — | 0 |")
+        for (stage, reason), c in fails.most_common():
+            head = f"| {conf} | {n} | {npass} | {n - npass} | {th_s} |" if first else "| | | | | |"
+            lines.append(f"{head} {stage}: {reason} | {c} |")
+            first = False
+    return "\n".join(lines) + "\n"
+
+
+def _generic(reason: str) -> str:
+    """The reason without its numbers, so like failures group together."""
+    import re
+
+    s = re.sub(r"\(.*?\)", "", reason or "")
+    s = re.sub(r"-?\d+(\.\d+)?", "#", s)
+    return " ".join(s.split())
+
+
+def manipulation_tables(rows: list[dict], resolved: dict) -> str:
+    from waiter_cli.thesis import table
+
+    out = ["## Table 6 (simulated)", "", table6(rows, resolved), "", "Thesis Table 6:", "",
+           "| configuration | tests | pass | fail | count | failure stage/reason |", "|:---|---:|---:|---:|---:|:---|"]
+    for r in table("table6_manipulation"):
+        out.append(f"| {r['configuration']} | {r['tests']} | {r['pass']} | {r['fail']} | {r['failure_count']} | "
+                   f"{r['failure_stage_reason']} |")
+    out += ["", "## Statistics per configuration", "",
+            "| configuration | max tilt (pass) deg: median / max | lift height mm (median) | plan s (median) | "
+            "path length rad (median) | trial wall s (median / max) |", "|:---|---:|---:|---:|---:|---:|"]
+    for conf, rs in _by_config(rows).items():
+        ok = [r for r in rs if r["status"] == "pass"]
+        tilt = np.array([_num(r, "max_tilt_deg") for r in ok])
+        lift = np.array([_num(r, "lift_height_m") for r in rs])
+        lift = lift[np.isfinite(lift)]
+        f = lambda a, fn: f"{fn(a):.3f}" if len(a) else "—"
+        out.append(f"| {conf} | {f(tilt, np.median)} / {f(tilt, np.max)} | "
+                   f"{f(1000 * lift, np.median)} | {f(np.array([_num(r, 'plan_s') for r in rs]), np.median)} | "
+                   f"{f(np.array([_num(r, 'plan_length_rad') for r in rs]), np.median)} | "
+                   f"{f(np.array([_num(r, 'wall_s') for r in rs]), np.median)} / "
+                   f"{f(np.array([_num(r, 'wall_s') for r in rs]), np.max)} |")
+    out += ["", "## Trials", "", "| trial | configuration | status | failure stage | failure reason | max tilt deg | "
+            "lift mm | plan s | path rad |", "|---:|:---|:---|:---|:---|---:|---:|---:|---:|"]
+    for r in rows:
+        out.append(f"| {r['trial']} | {r.get('configuration')} | {r['status']} | {r.get('failure_stage', '')} | "
+                   f"{r.get('failure_reason', '')} | {_num(r, 'max_tilt_deg'):.2f} | "
+                   f"{1000 * _num(r, 'lift_height_m'):.1f} | {_num(r, 'plan_s'):.3f} | {_num(r, 'plan_length_rad'):.2f} |")
+    return "\n".join(out) + "\n"
+
+
+def manipulation_summary(rows: list[dict]) -> dict:
+    out = {}
+    for conf, rs in _by_config(rows).items():
+        ok = [r for r in rs if r["status"] == "pass"]
+        out[conf] = {"trials": len(rs), "pass": len(ok),
+                     "failures": dict(Counter(r.get("failure_stage", "") for r in rs if r["status"] != "pass")),
+                     "max_tilt_deg_pass": float(max([_num(r, "max_tilt_deg") for r in ok] or [np.nan])),
+                     "plan_s_median": float(np.nanmedian([_num(r, "plan_s") for r in rs])) if rs else None}
+    return out
+
+
+def manipulation_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = []
+    files = sorted(Path(artifacts_dir).glob("trial_*.npz")) if artifacts_dir and Path(artifacts_dir).exists() else []
+    if files:
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+        for f in files[:6]:
+            d = np.load(f, allow_pickle=False)
+            if "t" not in d:
+                continue
+            a1.plot(d["t"], d["tilt"], label=f.stem)
+            a2.plot(d["t"], 1000 * (d["z"] - d["z"][0]), label=f.stem)
+        a1.set_ylabel("tray tilt (deg)")
+        a2.set_ylabel("tray height change (mm)")
+        a2.set_xlabel("simulated time (s)")
+        a1.legend(fontsize=7)
+        a1.set_title("Tray tilt and height over the pick and place")
+        fig.tight_layout()
+        paths.append(out_dir / "tilt.png")
+        fig.savefig(paths[-1], dpi=110)
+        plt.close(fig)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    confs = list(_by_config(rows))
+    stages = sorted({r.get("failure_stage") or r["status"] for r in rows if r["status"] != "pass"})
+    x = np.arange(len(confs))
+    bottom = np.zeros(len(confs))
+    for s in stages:
+        vals = np.array([sum((r.get("failure_stage") or r["status"]) == s for r in _by_config(rows)[c] if r["status"] != "pass")
+                         for c in confs], dtype=float)
+        ax.bar(x, vals, bottom=bottom, label=s)
+        bottom += vals
+    ax.set_xticks(x, confs)
+    ax.set_ylabel("failed trials")
+    ax.set_title("Failures by stage")
+    if stages:
+        ax.legend()
+    fig.tight_layout()
+    paths.append(out_dir / "failures.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    return paths

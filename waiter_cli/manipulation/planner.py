@@ -1,0 +1,127 @@
+"""Joint-space motion planning with OMPL 2.x (pure: the validity check is a callable).
+
+``plan(start, goal, lower, upper, is_valid, planner=..., time_limit=..., seed=...)`` plans
+a collision-free joint path with RRTConnect (default), PRM*, RRT* or BIT*, simplifies it,
+and returns a ``PlanResult`` (waypoints, planning and simplification time, path length).
+
+OMPL's global RNG can only be seeded before any OMPL RNG exists in the process:
+``seed_ompl(seed)`` must be the first OMPL call of a process (the manipulation kind runs
+every trial in a fresh process, ``fresh_process = True``). For the asymptotically optimal
+planners (PRM*, RRT*, BIT*) planning stops at the first exact solution when
+``stop_at_first`` is True, otherwise they use the whole time budget.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+PLANNERS = ("RRTConnect", "PRMstar", "RRTstar", "BITstar")
+_SEEDED: list[int] = []
+
+
+def seed_ompl(seed: int) -> bool:
+    """Seed OMPL's global RNG; True if it took effect (first call in this process)."""
+    from ompl import util as ou
+
+    if _SEEDED:
+        return _SEEDED[0] == int(seed)
+    if hasattr(ou, "setLogLevel") and hasattr(ou, "LogLevel"):
+        ou.setLogLevel(ou.LogLevel.LOG_ERROR)
+    ou.RNG.setSeed(int(seed))
+    _SEEDED.append(int(seed))
+    return True
+
+
+@dataclass
+class PlanResult:
+    ok: bool
+    path: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    planner: str = ""
+    plan_s: float = 0.0
+    simplify_s: float = 0.0
+    length: float = 0.0          # joint-space length (rad) of the simplified path
+    reason: str = ""
+
+
+def path_length(path) -> float:
+    path = np.asarray(path)
+    return float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))) if len(path) > 1 else 0.0
+
+
+def plan(start, goal, lower, upper, is_valid, planner: str = "RRTConnect", time_limit: float = 2.0,
+         resolution: float = 0.01, simplify: bool = True, stop_at_first: bool = True,
+         range_: float | None = None) -> PlanResult:
+    """Plan from ``start`` to ``goal`` (n joint values each) inside [lower, upper].
+
+    ``is_valid(q) -> bool`` is the collision check; ``resolution`` is the joint-space step
+    (rad) between motion-validation checks (converted to OMPL's fraction of the space's
+    maximum extent; a fraction alone would be ~16x coarser in 14-D).
+    """
+    from ompl import base as ob, geometric as og
+
+    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    n = len(start)
+    if planner not in PLANNERS:
+        raise ValueError(f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})")
+    if not is_valid(start):
+        return PlanResult(False, planner=planner, reason="start configuration in collision")
+    if not is_valid(goal):
+        return PlanResult(False, planner=planner, reason="goal configuration in collision")
+    space = ob.RealVectorStateSpace(n)
+    bounds = ob.RealVectorBounds(n)
+    for i in range(n):
+        bounds.setLow(i, float(lower[i]))
+        bounds.setHigh(i, float(upper[i]))
+    space.setBounds(bounds)
+    ss = og.SimpleSetup(space)
+    buf = np.zeros(n)
+
+    def check(state) -> bool:
+        for i in range(n):
+            buf[i] = state[i]
+        return bool(is_valid(buf))
+
+    ss.setStateValidityChecker(check)
+    si = ss.getSpaceInformation()
+    si.setStateValidityCheckingResolution(min(0.5, resolution / space.getMaximumExtent()))
+    st, gl = space.allocState(), space.allocState()
+    for i in range(n):
+        st[i], gl[i] = float(start[i]), float(goal[i])
+    ss.setStartAndGoalStates(st, gl)
+    alg = {"RRTConnect": og.RRTConnect, "PRMstar": og.PRMstar, "RRTstar": og.RRTstar,
+           "BITstar": og.BITstar}[planner](si)
+    if range_ is not None and hasattr(alg, "setRange"):
+        alg.setRange(range_)
+    ss.setPlanner(alg)
+    if planner != "RRTConnect":
+        obj = ob.PathLengthOptimizationObjective(si)
+        if stop_at_first:  # any exact solution satisfies the objective -> stop at the first
+            obj.setCostThreshold(ob.Cost(float("inf")))
+        ss.setOptimizationObjective(obj)
+    ss.setup()
+    t0 = time.perf_counter()
+    solved = ss.solve(time_limit)
+    plan_s = time.perf_counter() - t0
+    if not solved or not ss.haveExactSolutionPath():
+        return PlanResult(False, planner=planner, plan_s=plan_s, reason=f"{planner}: no path within {time_limit:.1f} s")
+    t1 = time.perf_counter()
+    if simplify:
+        ss.simplifySolution()
+    simplify_s = time.perf_counter() - t1
+    gp = ss.getSolutionPath()
+    pts = np.array([[gp.getState(k)[i] for i in range(n)] for k in range(gp.getStateCount())])
+    pts[0], pts[-1] = start, goal
+    return PlanResult(True, pts, planner, plan_s, simplify_s, path_length(pts))
+
+
+def densify(path, max_step: float = 0.02) -> np.ndarray:
+    """Insert waypoints so no joint moves more than ``max_step`` rad between two of them."""
+    path = np.asarray(path, float)
+    out = [path[0]]
+    for a, b in zip(path[:-1], path[1:]):
+        k = max(1, int(np.ceil(np.max(np.abs(b - a)) / max_step)))
+        out.extend(a + (b - a) * (j / k) for j in range(1, k + 1))
+    return np.array(out)

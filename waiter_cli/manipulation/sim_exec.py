@@ -1,0 +1,164 @@
+"""Execution in the physics client: both arms follow one time-parameterised joint
+trajectory in lockstep (position motors, joint speed limit 1 rad/s), grippers close with
+force, and a monitor records the tray's tilt/height and the contacts that decide failures.
+
+Grasp model: friction and contact only, no constraint to the tray ever. The fingers are
+position motors with a force limit (``GRIPPER_FORCE`` N); the tray is carried by the contact
+forces of the closed fingers on its handles (tray1: the tab rests on the lower finger and is
+pinched from above; tray2: the bar is pinched sideways, mu 1.5 x 1), so a grasp can slip,
+tilt or drop the tray exactly as far as the contact solver lets it. Two gripper details
+are added at run time (``prepare_grippers``), both mechanical facts of the Cyton gripper:
+the two fingers are coupled (one servo; the URDF's mimic, which PyBullet ignores, becomes a
+gear constraint finger2 = -finger1 between the robot's own links), and the rubber finger
+pads get torsional ("spinning") friction of a finite contact patch (mu x ~3 mm), without
+which a point-contact pinch cannot resist any torque about the closing axis.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as p
+
+from waiter_cli.manipulation.timing import Trajectory
+
+SIDES = ("right", "left")
+
+
+def tilt_deg(T: np.ndarray) -> float:
+    """Angle between the tray's z axis and the world vertical."""
+    return math.degrees(math.acos(float(np.clip(T[2, 2], -1.0, 1.0))))
+
+
+def roll_pitch_deg(T: np.ndarray) -> tuple[float, float]:
+    R = T[:3, :3]
+    return math.degrees(math.atan2(R[2, 1], R[2, 2])), math.degrees(-math.asin(float(np.clip(R[2, 0], -1, 1))))
+
+
+@dataclass
+class Monitor:
+    """Samples of (sim time, stage, tilt deg, roll, pitch, tray z) and contact peaks."""
+
+    t: list[float] = field(default_factory=list)
+    stage: list[str] = field(default_factory=list)
+    tilt: list[float] = field(default_factory=list)
+    roll: list[float] = field(default_factory=list)
+    pitch: list[float] = field(default_factory=list)
+    z: list[float] = field(default_factory=list)
+
+    def stage_max(self, stages, key="tilt") -> float:
+        vals = [v for v, s in zip(getattr(self, key), self.stage) if s in stages]
+        return max(vals) if vals else 0.0
+
+
+class Executor:
+    def __init__(self, sim, every: int = 6):
+        self.sim = sim
+        self.client = sim.client
+        self.robot = sim.robot
+        self.dt = sim.time_step
+        self.time = 0.0
+        self.every = every
+        self.mon = Monitor()
+        self._k = 0
+        self.table_id = sim.bodies.get(sim.scenario.tray.table) if sim.scenario.tray else None
+        self.finger_links = {s: (self.robot.links[f"{s}_arm_gripper_finger1_link"],
+                                 self.robot.links[f"{s}_arm_gripper_finger2_link"]) for s in SIDES}
+
+    def prepare_grippers(self, spinning_friction: float = 0.0045, couple: bool = True) -> None:
+        b = self.robot.body
+        for s in SIDES:
+            f1, f2 = self.finger_links[s]
+            for link in (f1, f2):
+                p.changeDynamics(b, link, spinningFriction=spinning_friction, physicsClientId=self.client)
+            if couple:
+                c = p.createConstraint(b, f1, b, f2, p.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
+                                       physicsClientId=self.client)
+                p.changeConstraint(c, gearRatio=1.0, maxForce=200.0, erp=0.2, physicsClientId=self.client)
+
+    # ------------------------------------------------------------------ stepping
+    def _sample(self, stage: str) -> None:
+        T = self.sim.tray_pose()
+        r, pch = roll_pitch_deg(T)
+        m = self.mon
+        m.t.append(round(self.time, 4))
+        m.stage.append(stage)
+        m.tilt.append(tilt_deg(T))
+        m.roll.append(r)
+        m.pitch.append(pch)
+        m.z.append(float(T[2, 3]))
+
+    def step(self, stage: str, n: int = 1, probe=None) -> None:
+        for _ in range(n):
+            p.stepSimulation(physicsClientId=self.client)
+            self.time += self.dt
+            self._k += 1
+            if self._k % self.every == 0:
+                self._sample(stage)
+                if probe is not None:
+                    probe()
+
+    def wait(self, seconds: float, stage: str, probe=None) -> None:
+        self.step(stage, int(round(seconds / self.dt)), probe)
+
+    def follow(self, traj: Trajectory, stage: str, settle_s: float = 0.25, probe=None) -> None:
+        """Both arms along ``traj`` (14 columns: right then left) in lockstep."""
+        n = int(math.ceil(traj.duration / self.dt))
+        for i in range(1, n + 1):
+            q = traj.sample(i * self.dt)
+            self.robot.set_arm_positions("right", q[:7])
+            self.robot.set_arm_positions("left", q[7:])
+            self.step(stage, 1, probe)
+        self.wait(settle_s, stage, probe)
+
+    # ------------------------------------------------------------------ grippers
+    def grippers(self, close: bool, force: float, seconds: float, stage: str) -> None:
+        for s in SIDES:
+            (self.robot.close_gripper if close else self.robot.open_gripper)(s, force)
+        self.wait(seconds, stage)
+
+    # ------------------------------------------------------------------ contacts
+    def tray_contacts(self) -> list[tuple[str, float]]:
+        """(robot link name, normal force) of every robot-tray contact of the last step."""
+        names = {v: k for k, v in self.robot.links.items()}
+        return [(names.get(cp[3], str(cp[3])), float(cp[9]))
+                for cp in p.getContactPoints(self.robot.body, self.sim.tray_id, physicsClientId=self.client)]
+
+    def fingers_on_tray(self, side: str) -> tuple[bool, bool]:
+        out = []
+        for link in self.finger_links[side]:
+            cps = p.getContactPoints(self.robot.body, self.sim.tray_id, link, physicsClientId=self.client)
+            out.append(any(cp[8] < 0.001 for cp in cps))
+        return out[0], out[1]
+
+    def robot_table_force(self) -> float:
+        if self.table_id is None:
+            return 0.0
+        return sum(cp[9] for cp in p.getContactPoints(self.robot.body, self.table_id, physicsClientId=self.client))
+
+    def tray_table_force(self) -> float:
+        if self.table_id is None:
+            return 0.0
+        return sum(cp[9] for cp in p.getContactPoints(self.sim.tray_id, self.table_id, physicsClientId=self.client))
+
+
+class PeakProbe:
+    """Tracks peaks during a stage: robot-tray contact force per link, tray displacement
+    from a reference pose, robot-table force."""
+
+    def __init__(self, ex: Executor):
+        self.ex = ex
+        self.T0 = ex.sim.tray_pose()
+        self.max_force, self.max_link = 0.0, ""
+        self.max_shift = 0.0
+        self.max_table = 0.0
+
+    def __call__(self) -> None:
+        for link, f in self.ex.tray_contacts():
+            if f > self.max_force:
+                self.max_force, self.max_link = f, link
+        T = self.ex.sim.tray_pose()
+        self.max_shift = max(self.max_shift, float(np.linalg.norm(T[:3, 3] - self.T0[:3, 3])))
+        self.max_table = max(self.max_table, self.ex.robot_table_force())
