@@ -65,9 +65,12 @@ class CampaignKind:
     fresh_process: bool = False  # True: one process per trial (e.g. OMPL's global RNG)
     params_model: type[BaseModel] | None = None
 
-    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None) -> BaseModel:
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None) -> BaseModel:
         """The kind's validated parameters: the profile, then the campaign's ``params`` on top.
-        ``scenario`` (the resolved Scenario) lets a kind adapt to known object models."""
+        ``scenario`` (the resolved Scenario) lets a kind adapt to known object models;
+        ``load(ref) -> (Scenario, World)`` resolves further scenarios (e.g. one per
+        configuration) so they are validated up front, fingerprinted, and available to trials
+        through ``ctx.resolved.scenario_for(ref)``."""
         if self.params_model is None:
             raise NotImplementedError
         return self.params_model.model_validate(overrides)

@@ -25,12 +25,6 @@ from waiter_cli.manipulation.params import DEFAULT_CONFIGURATIONS, PROFILES, Man
 HANDLE_STYLE_PERCEPTION = "bridge"
 
 
-def _load_config_scenario(ref, origin: Path):
-    from waiter_cli.config.resolve import load_scenario
-
-    return load_scenario(ref, origin)
-
-
 def configuration_for(params: ManipulationParams, trial: int):
     """(configuration, index within it) of a campaign trial; trials past the last range wrap."""
     total = sum(c.trials for c in params.configurations)
@@ -50,7 +44,7 @@ class Manipulation(CampaignKind):
     fresh_process = True  # OMPL's global RNG is seeded once per process, before any OMPL object
     params_model = ManipulationParams
 
-    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None) -> ManipulationParams:
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None) -> ManipulationParams:
         from waiter_cli.campaigns.perception import HANDLE_STYLE_OVERRIDES
         from waiter_cli.config.resolve import tray_catalogue
         from waiter_cli.perception.params import PerceptionParams
@@ -63,7 +57,7 @@ class Manipulation(CampaignKind):
         params = ManipulationParams.model_validate(merged)
         pipelines = {}
         for c in params.configurations:
-            scen, _ = _load_config_scenario(c.scenario, Path.cwd() / "campaigns" / "_.yaml")
+            scen, _ = load(c.scenario)
             pipe = perception_profile(profile)
             style = tray_catalogue().get(scen.tray.model, {}).get("handle_style") if scen.tray else None
             if profile == "default":
@@ -79,7 +73,7 @@ class Manipulation(CampaignKind):
         seeded = seed_ompl(ctx.stream_seed("planner"))
         p: ManipulationParams = ctx.params
         conf, _ = configuration_for(p, ctx.trial)
-        scen, world = _load_config_scenario(conf.scenario, Path(ctx.resolved.source))
+        scen, world = ctx.resolved.scenario_for(conf.scenario)
         t0 = time.perf_counter()
         out = self._trial(ctx, p, conf, scen, world)
         out.metrics["ompl_seeded"] = int(seeded)

@@ -53,7 +53,8 @@ class Perception(CampaignKind):
     profiles = tuple(PROFILES)
     default_profile = "default"
 
-    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None) -> PerceptionCampaignParams:
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None,
+                    load=None) -> PerceptionCampaignParams:
         """Profile -> the tray model's handle shape (a known object, not its pose) -> the campaign's params."""
         pipeline = overrides.get("pipeline") or {}
         if not isinstance(pipeline, dict):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -115,17 +115,30 @@ class Resolved:
     scenario: Scenario
     world: World
     params: BaseModel
+    scenarios: dict[str, tuple[Scenario, World]] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
         from waiter_cli import __version__
 
-        return {
+        d = {
             "waiter_version": __version__,
             "campaign": self.campaign.model_dump(mode="json"),
             "params": self.params.model_dump(mode="json"),
             "scenario": self.scenario.model_dump(mode="json"),
             "world": self.world.model_dump(mode="json"),
         }
+        if self.scenarios:
+            d["scenarios"] = {k: {"scenario": s.model_dump(mode="json"), "world": w.model_dump(mode="json")}
+                              for k, (s, w) in sorted(self.scenarios.items())}
+        return d
+
+    def scenario_for(self, ref: str | dict) -> tuple[Scenario, World]:
+        """A scenario the kind asked for at load time (see load_campaign's ``load``)."""
+        try:
+            return self.scenarios[scenario_key(ref)]
+        except KeyError:
+            raise KeyError(f"scenario {ref!r} was not resolved when the campaign was loaded") from None
+
 
     def fingerprint(self) -> str:
         """Hash of what decides the trials' rows (trials count and timeout excluded)."""
@@ -135,6 +148,10 @@ class Resolved:
             d["campaign"].pop(key, None)
         blob = json.dumps(d, sort_keys=True).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
+
+
+def scenario_key(ref: str | dict) -> str:
+    return ref if isinstance(ref, str) else json.dumps(ref, sort_keys=True)
 
 
 def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = None,
@@ -165,13 +182,23 @@ def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = Non
         update["name"] = f"{campaign.name}-{profile}"  # its own results folder
     campaign = campaign.model_copy(update=update)
     scenario, world = load_scenario(campaign.scenario, path)
+    loaded: dict[str, tuple[Scenario, World]] = {}
+
+    def load(ref: str | dict) -> tuple[Scenario, World]:
+        """Scenarios a kind needs besides the main one (e.g. one per configuration); resolved
+        relative to the campaign file, recorded in Resolved.scenarios and the fingerprint."""
+        key = scenario_key(ref)
+        if key not in loaded:
+            loaded[key] = load_scenario(ref, path)
+        return loaded[key]
+
     try:
-        params = kind.make_params(prof, campaign.params, scenario)
+        params = kind.make_params(prof, campaign.params, scenario, load)
     except ValidationError as exc:
         raise UserError(format_validation_error(exc, path, lines, ("params",))) from None
     except ValueError as exc:
         raise UserError(f"{path}: params: {exc}") from None
-    return Resolved(path, campaign, scenario, world, params)
+    return Resolved(path, campaign, scenario, world, params, loaded)
 
 
 def validate_any(path: Path) -> str:
