@@ -184,7 +184,7 @@ class Navigation(CampaignKind):
     default_profile = "safe"
     params_model = NavigationParams
 
-    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None) -> BaseModel:
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None) -> BaseModel:
         nav = deep_merge(PROFILES[profile], overrides.get("nav") or {})
         return self.params_model.model_validate({**overrides, "nav": nav})
 
