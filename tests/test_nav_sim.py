@@ -77,3 +77,17 @@ def test_mapping_a_small_room():
     assert res.f1.precision >= 0.95 and res.f1.f1 >= 0.9, res.f1
     assert res.final_error_m < 0.02 and res.max_error_m < 0.05
     assert res.grid.resolution == 0.05
+
+
+def test_backup_recovery_reverses_without_contact_then_reaches_the_goal():
+    """Started 7 cm in front of a wide box that is not in the map: the arms cannot swing
+    round in place and the forward-only DWA is blocked, so the recovery backs up (checking
+    the rear footprint on the costmap), turns, replans and the robot reaches a goal behind
+    it to the side, with no contact."""
+    box = {"name": "wide_box", "shape": "box", "size": [0.3, 1.6, 1.0], "pose": {"x": 2.0, "y": 1.2, "z": 0.5}}
+    res, truth = navigate((1.5, 1.2, 0.0), (1.0, 2.7, 1.5708), extra=[box], blocked_patience_s=1.0)
+    assert res.recoveries >= 1 and res.backed_up_m > 0.1, res.events
+    assert any("back-up: reversed" in e for _, e in res.events)
+    assert res.collisions == 0, res.collided_with
+    assert res.reached, (res.reason, res.events)
+    assert np.hypot(truth[0] - 1.0, truth[1] - 2.7) < 0.03

@@ -8,9 +8,16 @@ LiDAR, depth camera, wheel odometry). The achieved pose is read from the simulat
 ground truth after the robot stopped, for scoring only. A contact between the robot and
 anything but the floor is a collision and fails the trial.
 
-Profiles: ``safe`` (0.35 m/s, 1.0 rad/s; camera tilted to see table tops; inflation 0.6,
-goal tolerance 0.01 m / 0.015 rad) and ``fast`` (the thesis's tests: 1.85 m/s, 2.5 rad/s,
-the thesis's costmap/DWA settings, camera level as after the thesis's LookUp).
+Profiles: ``safe`` (0.35 m/s, 1.0 rad/s; camera tilted to see table tops; inflation 0.6 local /
+1.0 global, goal tolerance 0.01 m / 0.015 rad) and ``fast`` (the thesis's tests: 1.85 m/s,
+2.5 rad/s, the thesis's costmap/DWA settings incl. inflation 0.35 for both costmaps, camera
+level as after the thesis's LookUp). Both use the back-up recovery, LiDAR updates at 5 Hz,
+DWA 10 x 20 samples and 10 solver iterations (for speed; the thesis's DWA had 20 x 40).
+
+Table 8's configuration scenarios are resolved when the campaign loads (``make_params``),
+so they are validated up front, written to campaign.yaml and part of the fingerprint.
+A trial whose estimate reached the goal but whose true pose is more than ``LOST_M`` away
+fails with stage ``localisation``.
 """
 
 from __future__ import annotations
@@ -52,7 +59,7 @@ class NavSettings(_M):
     yaw_goal_tolerance: float = Field(0.015, gt=0)
     planner: str = Field("dijkstra", pattern="^(dijkstra|astar)$")
     controller_hz: float = Field(10.0, gt=0)
-    lidar_hz: float = Field(10.0, gt=0)
+    lidar_hz: float = Field(5.0, gt=0)
     camera_hz: float = Field(2.0, ge=0)
     ptu_pan: float = 0.0
     ptu_tilt: float = -0.5
@@ -61,7 +68,20 @@ class NavSettings(_M):
     refine_radius: float = Field(1.0, ge=0)
     timeout_s: float = Field(90.0, gt=0)
     blocked_patience_s: float = Field(2.0, ge=0)
-    max_recoveries: int = Field(2, ge=0)
+    max_recoveries: int = Field(3, ge=0)
+    recovery_keep_m: float = Field(3.0, ge=0)
+    backup_m: float = Field(0.25, ge=0, description="back-up recovery distance (0: off)")
+    backup_speed: float = Field(0.1, gt=0)
+    backup_margin: float = Field(0.05, ge=0)
+    global_inflation_radius: float = Field(1.0, ge=0)
+    global_cost_scaling: float = Field(3.0, ge=0)
+    recovery_inflation_step: float = Field(0.15, ge=0)
+    final_min_rot: float = Field(0.05, gt=0)
+    final_checks: int = Field(3, ge=0)
+    vx_samples: int = Field(10, ge=1)
+    vth_samples: int = Field(20, ge=1)
+    solver_iterations: int = Field(10, ge=0, description="PyBullet solver iterations while driving (0: the client's 50)")
+    contact_check_s: float = Field(1.0 / 30.0, gt=0)
 
 
 PROFILES: dict[str, dict] = {
@@ -70,7 +90,8 @@ PROFILES: dict[str, dict] = {
     # (inflation 0.35, occdist 0.55, DWA acc 2.0 / 4.0, tolerance 0.05 / 0.05) and the
     # camera level (the behaviour tree's LookUp before GoToTable)
     "fast": {"max_vel_x": 1.85, "max_rot": 2.5, "acc_x": 2.0, "acc_theta": 4.0, "inflation_radius": 0.35,
-             "occdist_bias": 0.55, "xy_goal_tolerance": 0.05, "yaw_goal_tolerance": 0.05, "ptu_tilt": 0.0},
+             "occdist_bias": 0.55, "xy_goal_tolerance": 0.05, "yaw_goal_tolerance": 0.05, "ptu_tilt": 0.0,
+             "global_inflation_radius": 0.35, "global_cost_scaling": 5.0},
 }
 
 
@@ -156,7 +177,7 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavSetting
         "collided_with": ",".join(res.collided_with),
         "nav_time_s": round(res.sim_s, 2), "path_length_m": round(driven_length(res.driven), 3),
         "planned_length_m": round(res.planned_length_m, 3), "max_speed": round(res.max_speed, 3),
-        "replans": res.replans, "recoveries": res.recoveries,
+        "replans": res.replans, "recoveries": res.recoveries, "backed_up_m": round(res.backed_up_m, 3),
         "start_x": round(start[0], 4), "start_y": round(start[1], 4), "start_yaw": round(start[2], 4),
         "sim_per_wall": round(res.sim_s / wall, 2) if wall > 0 else 0.0,
     }
@@ -168,12 +189,18 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavSetting
     return m, res, arts
 
 
+LOST_M = 0.25  # "goal reached" by the estimate but farther than this from the goal in truth
+
+
 def _verdict(res, m) -> tuple[str, str, str]:
     if res.collisions:
         return "fail", "collision", f"{res.collisions} contact(s) with {m['collided_with']}" + (
             f"; then {res.stage}: {res.reason}" if not res.reached and res.stage != "collision" else "")
     if not res.reached:
         return "fail", res.stage, res.reason
+    if m["pos_error_mm"] > 1000 * LOST_M:
+        return "fail", "localisation", (f"goal reached in the estimate but {m['pos_error_mm'] / 1000:.2f} m from it "
+                                        f"in truth (localisation lost)")
     return "pass", "", ""
 
 
@@ -220,15 +247,24 @@ class NavigationScenarios(Navigation):
     description = "four test configurations x 5 runs (thesis Table 8)"
     params_model = ScenariosParams
 
-    def run_trial(self, ctx: TrialContext) -> TrialResult:
-        from waiter_cli.config.resolve import load_scenario
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None) -> BaseModel:
+        """Also resolves every configuration's scenario (and its world) with ``load``: they are
+        validated when the campaign is loaded (a mistake in one is one clear error line),
+        recorded in campaign.yaml and covered by the fingerprint, so editing a configuration's
+        scenario invalidates old results; trials use these resolved copies."""
+        params = super().make_params(profile, overrides, scenario, load)
+        if load is not None:
+            for conf in params.configurations:
+                load(conf.scenario)
+        return params
 
+    def run_trial(self, ctx: TrialContext) -> TrialResult:
         p: ScenariosParams = ctx.params
         k = min(ctx.trial // p.runs_per_configuration, len(p.configurations) - 1)
         conf = p.configurations[k]
-        scen, world = load_scenario(conf.scenario, ctx.resolved.source)
+        scen, world = ctx.resolved.scenario_for(conf.scenario)
         m, res, arts = drive_trial(ctx, scen, world, conf.goal, p.nav, p.map, p.artifacts)
-        m = {"configuration": conf.name, "expect": conf.expect, "outcome": _outcome(res),
+        m = {"configuration": conf.name, "expect": conf.expect, "outcome": _outcome(res, m),
              "scenario": conf.scenario, **m}
         if conf.expect == "refuse":
             refused = res.stage == "global_planner" and "inflated zone" in res.reason
@@ -264,9 +300,11 @@ class NavigationScenarios(Navigation):
         return table8_summary(rows)
 
 
-def _outcome(res) -> str:
+def _outcome(res, m=None) -> str:
     if res.collisions:
         return "collision"
+    if res.reached and m is not None and m["pos_error_mm"] > 1000 * LOST_M:
+        return "localisation lost"
     if res.reached:
         return "reached"
     if res.stage == "global_planner" and "inflated zone" in res.reason:

@@ -25,7 +25,10 @@ through a new obstacle is not routed around here: the robot stops, reports ``blo
 and the caller replans / recovers.
 
 Within ``xy_goal_tolerance`` (latched) the robot stops and then rotates in place to the
-goal yaw (ROS ``LatchedStopRotateController``).
+goal yaw (ROS ``LatchedStopRotateController``); the rotation slows down to
+``final_min_rot`` within 0.2 rad of the goal yaw (ROS's ``min_rot`` would overshoot a
+tight yaw tolerance by up to ``min_rot / controller_frequency``) and the goal counts as
+reached only once the rotation stopped inside the tolerance.
 
 Default ``sim_time`` is 1.7 s, not the thesis's 4.0 s: with constant-velocity rollouts
 and the max-over-rollout obstacle cost, 4 s arcs (2.4 m at 0.6 m/s) make the robot slow
@@ -52,6 +55,7 @@ class DWAParams:
     min_vel_x: float = 0.0  # 0: forward only
     max_rot: float = 2.0
     min_rot: float = 0.3  # minimum |w| of an in-place rotation
+    final_min_rot: float = 0.05  # minimum |w| of the final rotation to the goal yaw (fine alignment)
     min_trans_vel: float = 0.1  # below this (and |w| < min_rot) a sample is "not moving" (ROS);
     # lowered to distance-to-goal / sim_time in the final approach
     acc_x: float = 2.0
@@ -257,10 +261,15 @@ class DWAPlanner:
             return Command(0.0, 0.0, True, "goal reached", goal_reached=True)
         err = float(angle_diff(goal_yaw, pose[2]))
         if abs(err) <= p.yaw_goal_tolerance:
+            if abs(w0) > p.stopped_vel:  # still turning: stop the rotation, then check again
+                return Command(0.0, 0.0, True, "stopping the rotation")
             return Command(0.0, 0.0, True, "goal reached", goal_reached=True)
-        w = min(max(abs(err), p.min_rot), p.max_rot)
-        w = min(w, abs(w0) + p.acc_theta * dt, math.sqrt(2.0 * p.acc_theta * abs(err)))
-        w = max(w, p.min_rot) if abs(err) > p.yaw_goal_tolerance else w
+        # a velocity from which the robot stops within the remaining angle (the command is
+        # ramped at acc_theta and held for one period), and that covers at most half of the
+        # remaining error per period near the goal yaw, so it converges without overshoot
+        w = min(p.max_rot, math.sqrt(2.0 * p.acc_theta * abs(err)), 0.5 * abs(err) / dt,
+                abs(w0) + p.acc_theta * dt)
+        w = max(w, min(p.min_rot, p.final_min_rot if abs(err) < 0.2 else p.min_rot))
         return self._checked(pose, 0.0, math.copysign(w, err), cm, "rotating to the goal yaw")
 
     def _checked(self, pose, v, w, cm, reason) -> Command:

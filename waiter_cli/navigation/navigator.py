@@ -18,13 +18,27 @@ One control cycle (``controller_hz``, 10 Hz):
    and ``cloud_max_z``, i.e. above the floor up to the robot's height, so table tops count;
    like a voxel layer it is not cleared by the LiDAR, whose rays pass under table tops),
    inflated around the robot's footprint; the local costmap is a rolling window;
-4. the global path is replanned when a path cell inside the local window becomes
-   inscribed/lethal, or when DWA is blocked; after ``blocked_patience_s`` of being blocked
-   the recovery clears the obstacle layers farther than ``recovery_keep_m`` (ROS's
-   conservative reset), rotates in place if that is free, and replans; after
-   ``max_recoveries`` it gives up;
+4. the global planner plans on the static map plus every obstacle the LiDAR or the camera
+   saw, with a wider inflation than the local costmap (``global_inflation_radius``,
+   ``global_cost_scaling``) so the path keeps clearance for the 0.92 m wide footprint
+   (arms) past added boxes and table tops; it is replanned when a path cell inside the
+   local window becomes inscribed/lethal, or after a recovery. After
+   ``blocked_patience_s`` of DWA being blocked the recovery (move_base/nav2 style) stops,
+   backs up straight by up to ``backup_m`` at ``backup_speed`` while the footprint behind
+   stays ``backup_margin`` free on the costmap (re-checked every period; the sensors look
+   forward, so behind the robot the costmap holds what was seen before), clears the
+   obstacle layers farther than ``recovery_keep_m`` (ROS's conservative reset), rotates
+   once in place if the footprint is free all round, and replans with the global inflation
+   widened by ``recovery_inflation_step`` per recovery; after ``max_recoveries`` it gives up;
 5. DWA picks (v, w); the wheels get the command ramped within the acceleration limits at
-   every physics step (no slipping wheel on a velocity step).
+   every physics step (no slipping wheel on a velocity step);
+6. at the goal DWA rotates to the goal yaw slowing to ``final_min_rot``; after the robot
+   settled the pose is refined on a fresh scan and, if the yaw is still off by more than the
+   tolerance, it aligns again (up to ``final_checks`` times).
+
+Speed: ``solver_iterations`` (10) lowers PyBullet's solver work while driving, contacts are
+polled every ``contact_check_s`` and the wheel motors are only re-commanded when the
+ramped command changes. ``events`` logs what the navigator did (replans, recoveries).
 
 A contact between the robot and anything but the floor is a collision (counted as
 episodes; the trial is failed by the caller; the run is aborted after ``abort_contact_s``
@@ -74,8 +88,20 @@ class NavParams:
     refine_radius: float = 1.0
     timeout_s: float = 90.0
     blocked_patience_s: float = 2.0
-    max_recoveries: int = 2
-    recovery_keep_m: float = 1.0
+    max_recoveries: int = 3
+    recovery_keep_m: float = 3.0  # ROS conservative reset distance
+    backup_m: float = 0.25  # back-up recovery: distance reversed (if the rear footprint is free)
+    backup_speed: float = 0.1
+    backup_margin: float = 0.05  # the footprint must stay free this much further back
+    global_inflation_radius: float = 1.0  # the global costmap's inflation (the local one: inflation_radius)
+    global_cost_scaling: float = 3.0
+    recovery_inflation_step: float = 0.15  # every recovery widens the global inflation by this
+    final_min_rot: float = 0.05
+    final_checks: int = 3  # re-align the yaw on a fresh refined pose up to this many times
+    vx_samples: int = 20
+    vth_samples: int = 40
+    solver_iterations: int = 0  # > 0: PyBullet numSolverIterations for the drive (0: keep the client's)
+    contact_check_s: float = 1.0 / 30.0  # contacts are polled this often
     abort_contact_s: float = 1.0
     start_sigma_xy: float = 0.15
     start_sigma_yaw: float = 0.1
@@ -85,7 +111,8 @@ class NavParams:
         return DWAParams(max_vel_x=self.max_vel_x, max_rot=self.max_rot, acc_x=self.acc_x,
                          acc_theta=self.acc_theta, sim_time=self.sim_time, occdist_bias=self.occdist_bias,
                          xy_goal_tolerance=self.xy_goal_tolerance, yaw_goal_tolerance=self.yaw_goal_tolerance,
-                         controller_frequency=self.controller_hz)
+                         controller_frequency=self.controller_hz, final_min_rot=self.final_min_rot,
+                         vx_samples=self.vx_samples, vth_samples=self.vth_samples)
 
 
 @dataclass
@@ -105,6 +132,8 @@ class NavResult:
     recoveries: int = 0
     max_speed: float = 0.0
     timings: dict[str, float] = field(default_factory=dict)
+    backed_up_m: float = 0.0  # total distance reversed by back-up recoveries
+    events: list[tuple[float, str]] = field(default_factory=list)  # (sim time, what happened)
 
 
 def compose(a, b) -> np.ndarray:
@@ -142,6 +171,11 @@ class Navigator:
         robot.limits = DriveLimits(v_max=max(0.8, params.max_vel_x), v_min=-0.8,
                                    w_max=max(robot.limits.w_max, params.max_rot), wheel_force=robot.limits.wheel_force)
         robot.set_ptu(params.ptu_pan, params.ptu_tilt)
+        if params.solver_iterations > 0:
+            import pybullet as pb
+
+            pb.setPhysicsEngineParameter(numSolverIterations=int(params.solver_iterations),
+                                         physicsClientId=sim.client)
         self.kin = shared_kinematics()
         self.lidar = sim.make_lidar()
         self.cam = sim.make_camera() if params.camera_hz > 0 else None
@@ -173,16 +207,23 @@ class Navigator:
         self._contact_t = 0.0
         self.max_speed = 0.0
         self.last_pose = self.anchor[0].copy()
+        self.events: list[tuple[float, str]] = []
+        self.backed_up_m = 0.0
+        self._cycle = 0
+
+    def log(self, what: str) -> None:
+        self.events.append((round(self.t, 2), what))
 
     # ------------------------------------------------------------------ sensing
     def pose(self) -> np.ndarray:
         return compose(self.anchor[0], relative(self.anchor[1], np.asarray(self.odom.pose)))
 
-    def _sense(self, cycle: int, goal) -> np.ndarray:
+    def _sense(self, cycle: int, goal, force_scan: bool = False) -> np.ndarray:
         p = self.p
+        self._cycle = max(self._cycle, cycle)
         self.odom.update(*self.sim.robot.wheel_angles())
         every = max(1, int(round(p.controller_hz / p.lidar_hz)))
-        new_scan = cycle % every == 0
+        new_scan = force_scan or cycle % every == 0
         if new_scan:
             t0 = time.perf_counter()
             self.scan = self.lidar.scan(self.sim.lidar_pose(), self.rngs["lidar"])
@@ -270,12 +311,24 @@ class Navigator:
         self.timings["costmap_s"] += time.perf_counter() - t0
         return cm
 
-    def global_plan(self, start_xy, goal_xy) -> PlanResult:
+    def global_plan(self, start_xy, goal_xy, escalation: int = 0) -> PlanResult:
+        """Dijkstra/A* on the global costmap: the static map plus every obstacle seen by the
+        LiDAR or the depth camera (added boxes, table tops), inflated by
+        ``global_inflation_radius`` (+ ``recovery_inflation_step`` per recovery so far) so the
+        path keeps clearance for the wide footprint; if the wider inflation leaves no path
+        the plain one is tried."""
         t0 = time.perf_counter()
-        cm = Costmap(self.static.static, self.static.resolution, self.static.origin, obstacles=self.obstacles(),
-                     inscribed_radius=self.static.inscribed_radius, inflation_radius=self.p.inflation_radius,
-                     cost_scaling=self.p.cost_scaling)
-        r = plan(cm, start_xy, goal_xy, self.p.planner)
+        p = self.p
+        radii = [max(p.inflation_radius, p.global_inflation_radius) + escalation * p.recovery_inflation_step]
+        if radii[0] > p.inflation_radius:
+            radii.append(p.inflation_radius)
+        for rad in radii:
+            scaling = p.global_cost_scaling if rad > p.inflation_radius else p.cost_scaling
+            cm = Costmap(self.static.static, self.static.resolution, self.static.origin, obstacles=self.obstacles(),
+                         inscribed_radius=self.static.inscribed_radius, inflation_radius=rad, cost_scaling=scaling)
+            r = plan(cm, start_xy, goal_xy, p.planner)
+            if r.ok or r.reason == GOAL_TOO_CLOSE:
+                break
         self.timings["planning_s"] += time.perf_counter() - t0
         return r
 
@@ -286,12 +339,18 @@ class Navigator:
         sim, dt = self.sim, self.sim.time_step
         n = max(1, int(round(period / dt)))
         dv, dw = self.p.acc_x * dt, self.p.acc_theta * dt
+        every = max(1, int(round(self.p.contact_check_s / dt)))
+        last = 0
         for i in range(n):
-            self.v, self.w = _ramp(self.v, v_cmd, dv), _ramp(self.w, w_cmd, dw)
-            sim.robot.drive(self.v, self.w)
+            v, w = _ramp(self.v, v_cmd, dv), _ramp(self.w, w_cmd, dw)
+            # the motors keep their last target; a held (0, 0) is re-sent until it brakes
+            if i == 0 or v != self.v or w != self.w or (v == 0.0 and w == 0.0 and not sim.robot.braked):
+                sim.robot.drive(v, w)
+            self.v, self.w = v, w
             sim.step(1)
-            if i % 4 == 3 or i == n - 1:
-                self._check_contacts(4 * dt)
+            if i % every == every - 1 or i == n - 1:
+                self._check_contacts((i + 1 - last) * dt)
+                last = i + 1
         self.t += n * dt
         self.timings["physics_s"] += time.perf_counter() - t0
         x, y, yaw = sim.robot.base_pose()
@@ -333,22 +392,25 @@ class Navigator:
         first = self.global_plan(est[:2], goal[:2])
         if not first.ok:
             stage = "global_planner"
+            self.log(f"goal refused: {first.reason}")
             return self._result(False, stage, f"goal refused: {first.reason}" if first.reason == GOAL_TOO_CLOSE
                                 else f"no global plan: {first.reason}", first)
         path, planned = first.path, first
-        replans = recoveries = 0
+        replans = recoveries = final_checks = 0
         blocked_since = None
         self.dwa.reset()
         while True:
             if self.t > p.timeout_s:
                 self.stop()
+                self.log("timeout")
                 return self._result(False, "timeout", f"goal not reached within {p.timeout_s:.0f} s", planned,
                                     replans, recoveries)
             cm = self.local_costmap(est)
             # replan when the path through the local window became blocked
             if self._path_blocked(path, cm, est):
-                r = self.global_plan(est[:2], goal[:2])
+                r = self.global_plan(est[:2], goal[:2], recoveries)
                 replans += 1
+                self.log(f"path blocked: replanned ({'ok' if r.ok else r.reason})")
                 if r.ok:
                     path = r.path
                     self.dwa.reset()
@@ -357,20 +419,34 @@ class Navigator:
             self.timings["dwa_s"] += time.perf_counter() - t0
             if cmd.goal_reached:
                 self.stop()
-                est = self._sense(cycle + 1, goal)
-                return self._result(True, "", "", planned, replans, recoveries)
+                cycle = self._cycle + 1
+                est = self._sense(cycle, goal, force_scan=True)
+                err = abs(float(angle_diff(goal[2], est[2])))
+                if err <= p.yaw_goal_tolerance or final_checks >= p.final_checks:
+                    self.log(f"goal reached (yaw error of the estimate {err:.4f} rad)")
+                    return self._result(True, "", "", planned, replans, recoveries)
+                final_checks += 1  # the refined pose after settling is off: align again
+                self.log(f"final check: yaw off by {err:.4f} rad, aligning again")
+                continue
             if cmd.blocked:
                 blocked_since = self.t if blocked_since is None else blocked_since
                 if self.t - blocked_since >= p.blocked_patience_s:
                     if recoveries >= p.max_recoveries:
                         self.stop()
+                        self.log(f"blocked ({cmd.reason}) after {recoveries} recoveries: giving up")
                         return self._result(False, "local_planner", f"blocked ({cmd.reason}) after {recoveries} "
                                             f"recoveries", planned, replans, recoveries)
                     recoveries += 1
-                    ok = self._recover(est, goal)
+                    self.log(f"blocked ({cmd.reason}): recovery {recoveries}")
+                    ok = self._recover(goal)
+                    if self._contact_t >= p.abort_contact_s:
+                        self.stop()
+                        return self._result(False, "collision", "robot stuck in contact with " +
+                                            ", ".join(self.collided_with), planned, replans, recoveries)
                     est = self.last_pose
-                    r = self.global_plan(est[:2], goal[:2])
+                    r = self.global_plan(est[:2], goal[:2], recoveries)
                     replans += 1
+                    self.log(f"replanned after recovery ({'ok' if r.ok else r.reason})")
                     if r.ok:
                         path = r.path
                     elif not ok:
@@ -379,13 +455,14 @@ class Navigator:
                                             replans, recoveries)
                     blocked_since = None
                     self.dwa.reset()
+                    continue
             else:
                 blocked_since = None
             if not self._actuate(cmd.v, cmd.w, period):
                 self.stop()
                 return self._result(False, "collision", "robot stuck in contact with " +
                                     ", ".join(self.collided_with), planned, replans, recoveries)
-            cycle += 1
+            cycle = self._cycle + 1
             est = self._sense(cycle, goal)
             self._update_costmaps(cycle, est)
             self.est_log.append(est)
@@ -401,9 +478,64 @@ class Navigator:
             return False
         return bool((cm.cost_at(ahead) >= INSCRIBED).any())
 
-    def _recover(self, est, goal) -> bool:
-        """Conservative reset of the obstacle layers beyond ``recovery_keep_m``, then an
-        in-place rotation (one turn) if the footprint stays free; returns True if it rotated."""
+    # ------------------------------------------------------------------ recovery
+    def _step_sensing(self, v: float, w: float, goal) -> np.ndarray:
+        """One control period with a fixed command, then sensing and costmap updates."""
+        self._actuate(v, w, 1.0 / self.p.controller_hz)
+        self._cycle += 1
+        e = self._sense(self._cycle, goal)
+        self._update_costmaps(self._cycle, e)
+        self.est_log.append(e)
+        return e
+
+    def free_behind(self, est, cm: Costmap | None = None) -> float:
+        """How far the robot can reverse straight from ``est`` with its (padded) footprint
+        free on the local costmap, up to ``backup_m + backup_margin`` (the LiDAR and the
+        camera look forward: behind the robot the costmap holds what was seen before)."""
+        p = self.p
+        cm = cm if cm is not None else self.local_costmap(est)
+        step = 0.5 * cm.resolution
+        ds = np.arange(0.0, p.backup_m + p.backup_margin + 1e-9, step)
+        c, s = math.cos(est[2]), math.sin(est[2])
+        poses = np.stack([est[0] - ds * c, est[1] - ds * s, np.full_like(ds, est[2])], -1)
+        legal, _ = self.dwa.evaluate(poses, cm)
+        bad = np.flatnonzero(~legal)
+        return float(ds[-1] if len(bad) == 0 else (ds[bad[0] - 1] if bad[0] > 0 else 0.0))
+
+    def _backup(self, goal) -> float:
+        """Back-up recovery: reverse slowly by up to ``backup_m`` while the footprint behind
+        stays ``backup_margin`` clear (re-checked every period). Returns the distance."""
+        p = self.p
+        start = self.last_pose.copy()
+        target = min(p.backup_m, self.free_behind(start) - p.backup_margin)
+        if target < 0.03:
+            self.log("back-up: no room behind")
+            return 0.0
+        travelled = 0.0
+        while travelled < target - 0.005 and self.t <= p.timeout_s and self._contact_t < p.abort_contact_s:
+            est = self.last_pose
+            if self.free_behind(est) - p.backup_margin < min(0.02, target - travelled):
+                break
+            # slow down for the last centimetres (the command ramps at acc_x)
+            v = min(p.backup_speed, max(0.03, 2.0 * (target - travelled)))
+            est = self._step_sensing(-v, 0.0, goal)
+            travelled = float(np.hypot(*(est[:2] - start[:2])))
+        self.stop(0.3)
+        e = self._sense(self._cycle, goal)
+        travelled = float(np.hypot(*(e[:2] - start[:2])))
+        self.backed_up_m += travelled
+        self.log(f"back-up: reversed {travelled:.3f} m (room {target:.3f} m)")
+        return travelled
+
+    def _recover(self, goal) -> bool:
+        """move_base-style recovery: stop, back up (if the rear is free), conservative reset of
+        the obstacle layers beyond ``recovery_keep_m``, then an in-place rotation (one turn,
+        the camera re-sees the surroundings) if the footprint stays free while turning.
+        Returns True if the robot moved (backed up or rotated)."""
+        self.stop(0.3)
+        est = self._sense(self._cycle, goal)
+        backed = self._backup(goal)
+        est = self.last_pose
         H, W = self.static.shape
         rr, cc = np.mgrid[0:H, 0:W]
         res = self.static.resolution
@@ -412,33 +544,27 @@ class Navigator:
         far = np.hypot(x - est[0], y - est[1]) > self.p.recovery_keep_m
         self.lidar_layer.obstacles &= ~far
         self.cam_layer &= ~far
-        self.stop(0.3)
-        cm = self.local_costmap(self.last_pose)
-        poses = np.array([[est[0], est[1], est[2] + a] for a in np.linspace(0, 2 * np.pi, 24)])
+        cm = self.local_costmap(est)
+        poses = np.array([[est[0], est[1], est[2] + a] for a in np.linspace(0, 2 * np.pi, 48)])
         legal, _ = self.dwa.evaluate(poses, cm)
         if not legal.all():
-            return False
-        period = 1.0 / self.p.controller_hz
-        turned, last = 0.0, self.last_pose[2]
-        cycle = 0
-        while turned < 2 * np.pi - 0.1:
-            self._actuate(0.0, min(self.p.max_rot, 1.0), period)
-            cycle += 1
-            e = self._sense(cycle, None)
-            self._update_costmaps(cycle, e)
+            self.log("rotate recovery: footprint not free")
+            return backed > 0.0
+        turned, last = 0.0, est[2]
+        while turned < 2 * np.pi - 0.1 and self.t <= self.p.timeout_s:
+            e = self._step_sensing(0.0, min(self.p.max_rot, 1.0), None)
             turned += abs(float(angle_diff(e[2], last)))
             last = e[2]
-            if self.t > self.p.timeout_s:
-                break
         self.stop(0.3)
-        self._sense(cycle + 1, None)
+        self._sense(self._cycle, goal)
+        self.log("rotate recovery: one turn")
         return True
 
     def _result(self, reached, stage, reason, planned: PlanResult, replans=0, recoveries=0) -> NavResult:
         return NavResult(reached, stage, reason, self.t, self.last_pose.copy(), planned.path, planned.length_m,
                          np.array(self.truth).reshape(-1, 3), np.array(self.est_log).reshape(-1, 3),
                          self.collisions, list(self.collided_with), replans, recoveries, self.max_speed,
-                         dict(self.timings))
+                         dict(self.timings), self.backed_up_m, list(self.events))
 
 
 def surface_points(grid: OccupancyGrid, occupied_threshold: int = 65) -> np.ndarray:
