@@ -82,12 +82,10 @@ class Manipulation(CampaignKind):
         return out
 
     def _trial(self, ctx, p, conf, scen, world) -> TrialResult:
-        from waiter_cli.kinematics.phoebe import shared_kinematics
+        from waiter_cli.campaigns.sensing import look_and_locate
         from waiter_cli.manipulation.pick import PickPlace
         from waiter_cli.manipulation.sim_scene import PlanningScene
         from waiter_cli.perception.params import PerceptionParams
-        from waiter_cli.perception.pipeline import average_readings, locate_handles
-        from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
         from waiter_cli.sim.client import open_client
         from waiter_cli.sim.world import build_world
 
@@ -96,17 +94,8 @@ class Manipulation(CampaignKind):
         pipe = PerceptionParams.model_validate(p.pipelines[conf.name])
         with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
             sim = build_world(client, scen, world, ctx.rng("placement"))
-            sim.robot.set_ptu(p.ptu["pan"], p.ptu["tilt"])
-            sim.step(int(round(p.ptu_settle_s / scen.physics.timestep)))
-            kin = shared_kinematics()
-            cam = DepthCamera(client, scen.sensors.camera)
-            cam_rng, ransac_rng = ctx.rng("camera"), ctx.rng("ransac")
-            results = []
-            for _ in range(pipe.readings.k):
-                frame = cam.capture(camera_pose_world(sim), cam_rng)
-                pts = to_frame(frame.points, kin.camera_pose(*sim.robot.ptu_angles()))
-                results.append(locate_handles(pts, pipe, ransac_rng))
-            est = average_readings(results) if len(results) > 1 else results[0]
+            est = look_and_locate(ctx, sim, scen.sensors.camera, pipe, p.ptu["pan"], p.ptu["tilt"],
+                                  p.ptu_settle_s).estimate
             actual = sim.handles_in_base()
             m["perception_s"] = round(time.perf_counter() - t0, 4)
             bx, by, byaw = sim.robot.base_pose()

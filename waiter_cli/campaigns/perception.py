@@ -67,40 +67,21 @@ class Perception(CampaignKind):
         return PerceptionCampaignParams.model_validate({**overrides, "pipeline": merged})
 
     def run_trial(self, ctx: TrialContext) -> TrialResult:
-        from waiter_cli.kinematics.phoebe import shared_kinematics
-        from waiter_cli.perception.pipeline import average_readings, locate_handles
-        from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
+        from waiter_cli.campaigns.sensing import look_and_locate
         from waiter_cli.sim.client import open_client
         from waiter_cli.sim.world import build_world
 
         p: PerceptionCampaignParams = ctx.params
         scen, world = ctx.resolved.scenario, ctx.resolved.world
-        timings: dict[str, float] = {}
         t0 = time.perf_counter()
         with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
             sim = build_world(client, scen, world, ctx.rng("placement"))
-            sim.robot.set_ptu(p.ptu.pan, p.ptu.tilt)
-            sim.step(int(round(p.ptu_settle_s / scen.physics.timestep)))
-            timings["setup_s"] = time.perf_counter() - t0
-            kin = shared_kinematics()
-            cam = DepthCamera(client, scen.sensors.camera)
-            cam_rng, ransac_rng = ctx.rng("camera"), ctx.rng("ransac")
-            results, render_s, convert_s, transform_s = [], 0.0, 0.0, 0.0
-            for _ in range(p.pipeline.readings.k):
-                frame = cam.capture(camera_pose_world(sim), cam_rng)
-                render_s += frame.render_s
-                convert_s += frame.convert_s
-                t1 = time.perf_counter()
-                pan, tilt = sim.robot.ptu_angles()
-                points = to_frame(frame.points, kin.camera_pose(pan, tilt))
-                transform_s += time.perf_counter() - t1
-                results.append(locate_handles(points, p.pipeline, ransac_rng))
-            est = average_readings(results) if len(results) > 1 else results[0]
+            setup_s = time.perf_counter() - t0
+            sensed = look_and_locate(ctx, sim, scen.sensors.camera, p.pipeline, p.ptu.pan, p.ptu.tilt,
+                                     p.ptu_settle_s)
             actual = sim.handles_in_base() if sim.tray_id is not None else None
-        timings.update(render_s=render_s, convert_s=convert_s, transform_s=transform_s)
-        for stage in est.timings_s:
-            timings[f"{stage}_s"] = sum(r.timings_s.get(stage, 0.0) for r in results)
-        return self._score(est, actual, p, timings, points, results[-1])
+        timings = {"setup_s": setup_s, **sensed.timings}
+        return self._score(sensed.estimate, actual, p, timings, sensed.points, sensed.readings[-1])
 
     def _score(self, est, actual, p, timings, points, last) -> TrialResult:
         m: dict[str, Any] = {}

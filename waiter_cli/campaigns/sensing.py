@@ -1,0 +1,48 @@
+"""LookAtTheTray + DetectHandles, shared by the campaigns that start from perception.
+
+Points the PTU, captures k depth frames with seeded noise, expresses each cloud in
+base_footprint through the robot's own kinematics (Pinocchio, from the measured PTU
+angles, not from ground truth), runs the handle pipeline and averages the k estimates.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Sensed:
+    estimate: object  # perception.pipeline.HandleResult (averaged when k > 1)
+    readings: list = field(default_factory=list)  # the k HandleResults
+    points: np.ndarray | None = None  # the last cloud, in base_footprint
+    timings: dict[str, float] = field(default_factory=dict)  # look_s, render_s, ..., <stage>_s
+
+
+def look_and_locate(ctx, sim, camera_setup, pipeline, pan: float, tilt: float, settle_s: float) -> Sensed:
+    from waiter_cli.kinematics.phoebe import shared_kinematics
+    from waiter_cli.perception.pipeline import average_readings, locate_handles
+    from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
+
+    t0 = time.perf_counter()
+    sim.robot.set_ptu(pan, tilt)
+    sim.step_seconds(settle_s)
+    t = {"look_s": time.perf_counter() - t0, "render_s": 0.0, "convert_s": 0.0, "transform_s": 0.0}
+    kin = shared_kinematics()
+    cam = DepthCamera(sim.client, camera_setup)
+    cam_rng, ransac_rng = ctx.rng("camera"), ctx.rng("ransac")
+    readings, points = [], None
+    for _ in range(pipeline.readings.k):
+        frame = cam.capture(camera_pose_world(sim), cam_rng)
+        t["render_s"] += frame.render_s
+        t["convert_s"] += frame.convert_s
+        t1 = time.perf_counter()
+        points = to_frame(frame.points, kin.camera_pose(*sim.robot.ptu_angles()))
+        t["transform_s"] += time.perf_counter() - t1
+        readings.append(locate_handles(points, pipeline, ransac_rng))
+    est = average_readings(readings) if len(readings) > 1 else readings[0]
+    for stage in est.timings_s:
+        t[f"{stage}_s"] = sum(r.timings_s.get(stage, 0.0) for r in readings)
+    return Sensed(est, readings, points, t)
