@@ -49,8 +49,12 @@ def _generic(reason: str) -> str:
     import re
 
     s = re.sub(r"\(.*?\)", "", reason or "")
+    s = re.sub(r" at -?\d+(\.\d+)?% of the line", " part-way along the line", s)
+    s = re.sub(r", fraction -?\d+(\.\d+)?", "", s)
+    s = re.sub(r"tilted -?\d+(\.\d+)? deg", "tilted beyond the tolerance", s)
+    s = re.sub(r"finger\d_link", "finger", s)
     s = re.sub(r"-?\d+(\.\d+)?", "#", s)
-    return " ".join(s.split())
+    return " ".join(s.replace(" :", ":").split())
 
 
 def manipulation_tables(rows: list[dict], resolved: dict) -> str:
