@@ -13,6 +13,12 @@ Profiles: ``safe`` (0.35 m/s, 1.0 rad/s; camera tilted to see table tops; inflat
 2.5 rad/s, the thesis's costmap/DWA settings incl. inflation 0.35 for both costmaps, camera
 level as after the thesis's LookUp). Both use the back-up recovery, LiDAR updates at 5 Hz,
 DWA 10 x 20 samples and 10 solver iterations (for speed; the thesis's DWA had 20 x 40).
+Speed (safe profile, measured with benchmarks/navigation.py): physics at 1/30 s while driving
+farther than ``fine_radius`` (5 cm) from the goal, the scenario's 1/120 s for the final
+approach, the rotation to the goal yaw, stops and recoveries (``drive_timestep``; at 1/30 s
+throughout the yaw error grows to ~0.04 rad); the particle filter weighs 60 beams
+(``pf_beams``, AMCL's max_beams; 180 before); the depth camera at 1 Hz (2 Hz before; Table 8
+unchanged: 20/20, no contact). The fast profile keeps 1/120 s, 2 Hz and 180 beams.
 
 Table 8's configuration scenarios are resolved when the campaign loads (``make_params``),
 so they are validated up front, written to campaign.yaml and part of the fingerprint.
@@ -60,10 +66,11 @@ class NavSettings(_M):
     planner: str = Field("dijkstra", pattern="^(dijkstra|astar)$")
     controller_hz: float = Field(10.0, gt=0)
     lidar_hz: float = Field(5.0, gt=0)
-    camera_hz: float = Field(2.0, ge=0)
+    camera_hz: float = Field(1.0, ge=0)
     ptu_pan: float = 0.0
     ptu_tilt: float = -0.5
     particles: int = Field(500, ge=10)
+    pf_beams: int = Field(60, ge=1, description="beams per scan the particle filter weighs (AMCL max_beams)")
     pf_model: str = Field("product", pattern="^(amcl|product)$")
     refine_radius: float = Field(1.0, ge=0)
     timeout_s: float = Field(90.0, gt=0)
@@ -82,6 +89,10 @@ class NavSettings(_M):
     vth_samples: int = Field(20, ge=1)
     solver_iterations: int = Field(10, ge=0, description="PyBullet solver iterations while driving (0: the client's 50)")
     contact_check_s: float = Field(1.0 / 30.0, gt=0)
+    drive_timestep: float = Field(1.0 / 30.0, ge=0, description="physics step while driving farther than fine_radius "
+                                  "from the goal (0: the scenario's step throughout)")
+    fine_radius: float = Field(0.05, ge=0, description="within this of the goal (and while stopping, "
+                               "rotating to the goal yaw, recovering) the scenario's physics step")
 
 
 PROFILES: dict[str, dict] = {
@@ -91,7 +102,10 @@ PROFILES: dict[str, dict] = {
     # camera level (the behaviour tree's LookUp before GoToTable)
     "fast": {"max_vel_x": 1.85, "max_rot": 2.5, "acc_x": 2.0, "acc_theta": 4.0, "inflation_radius": 0.35,
              "occdist_bias": 0.55, "xy_goal_tolerance": 0.05, "yaw_goal_tolerance": 0.05, "ptu_tilt": 0.0,
-             "global_inflation_radius": 0.35, "global_cost_scaling": 5.0},
+             "global_inflation_radius": 0.35, "global_cost_scaling": 5.0,
+             # the speed settings of the safe profile are not validated at 1.85 m/s: keep the
+             # fine physics step throughout, the 2 Hz camera and 180 filter beams
+             "drive_timestep": 0.0, "camera_hz": 2.0, "pf_beams": 180},
 }
 
 

@@ -118,18 +118,28 @@ class DWAPlanner:
     def reset(self) -> None:
         self._latched_goal = None
 
+    @property
+    def latched(self) -> bool:
+        """True once the robot reached the goal position (stopping / rotating to the goal yaw)."""
+        return self._latched_goal is not None
+
     # ---- costmap lookups ----------------------------------------------------------------
     def _prepare(self, cm: Costmap) -> dict:
         """Flat costs/distances padded with unknown (255 / 0 m): lookups need no bounds test."""
+        cached = getattr(cm, "_dwa_prep", None)
+        if cached is not None and cached[0] is cm.costs and cached[1] is cm.distance:
+            return cached[2]  # the same costmap as last cycle (the navigator caches unchanged windows)
         pad = int(np.ceil((self._r_circ + 0.1) / cm.resolution)) + 2
         if cm.resolution not in self._outlines:  # outline sampled every half cell
             self._outlines[cm.resolution] = polygon_outline(self._footprint, 0.5 * cm.resolution).astype(np.float32)
         costs = np.pad(cm.costs, pad, constant_values=255)
-        return {"pad": pad, "inv": 1.0 / cm.resolution, "ox": cm.origin[0], "oy": cm.origin[1],
+        prep = {"pad": pad, "inv": 1.0 / cm.resolution, "ox": cm.origin[0], "oy": cm.origin[1],
                 "shape": costs.shape, "costs": costs.ravel(),
                 "dist": np.pad(cm.distance, pad, constant_values=0.0).ravel(),
                 "near": self._r_circ + cm.inflation_radius + 2 * cm.resolution,
                 "outline": self._outlines[cm.resolution]}
+        cm._dwa_prep = (cm.costs, cm.distance, prep)
+        return prep
 
     @staticmethod
     def _flat(prep: dict, x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -137,8 +147,8 @@ class DWAPlanner:
         inv = np.float32(prep["inv"])
         c = ((x - np.float32(prep["ox"])) * inv + np.float32(prep["pad"])).astype(np.int32)
         r = ((y - np.float32(prep["oy"])) * inv + np.float32(prep["pad"])).astype(np.int32)
-        np.clip(c, 0, Wp - 1, out=c)
-        np.clip(r, 0, Hp - 1, out=r)
+        np.minimum(np.maximum(c, 0, out=c), Wp - 1, out=c)  # (np.clip has a larger call overhead)
+        np.minimum(np.maximum(r, 0, out=r), Hp - 1, out=r)
         return r * Wp + c
 
     def evaluate(self, poses: np.ndarray, cm: Costmap | dict) -> tuple[np.ndarray, np.ndarray]:
@@ -201,8 +211,10 @@ class DWAPlanner:
         partial = np.where(centre_ok, self._score(pose, traj, local), math.inf)
         order = np.argsort(partial, kind="stable")[: int(centre_ok.sum())]
         best, best_i = math.inf, -1
-        for b in range(0, len(order), 64):
-            idx = order[b : b + 64]
+        b, size = 0, 8  # batches grow (8, 16, 32, 64...): the winner is usually among the first few
+        while b < len(order):
+            idx = order[b : b + size]
+            b, size = b + size, min(2 * size, 64)
             if partial[idx[0]] >= best:
                 break
             legal, cost = self.evaluate(traj[idx], prep)

@@ -38,7 +38,11 @@ One control cycle (``controller_hz``, 10 Hz):
 
 Speed: ``solver_iterations`` (10) lowers PyBullet's solver work while driving, contacts are
 polled every ``contact_check_s`` and the wheel motors are only re-commanded when the
-ramped command changes. ``events`` logs what the navigator did (replans, recoveries).
+ramped command changes. ``drive_timestep`` (> 0) runs the physics at that coarser step while
+driving farther than ``fine_radius`` from the goal; the final approach, the rotation to the
+goal yaw, stops and recoveries use the scenario's step. Each LiDAR scan goes into the
+obstacle layer once (at the pose it was taken from); the local costmap of an unchanged
+window (same cells, same obstacles) is reused. ``events`` logs what the navigator did (replans, recoveries).
 
 A contact between the robot and anything but the floor is a collision (counted as
 episodes; the trial is failed by the caller; the run is aborted after ``abort_contact_s``
@@ -84,6 +88,7 @@ class NavParams:
     cloud_min_z: float = 0.1
     cloud_max_z: float = 1.2
     particles: int = 500
+    pf_beams: int = 180  # beams of a scan the particle filter weighs (AMCL max_beams)
     pf_model: str = "product"
     refine_radius: float = 1.0
     timeout_s: float = 90.0
@@ -102,6 +107,8 @@ class NavParams:
     vth_samples: int = 40
     solver_iterations: int = 0  # > 0: PyBullet numSolverIterations for the drive (0: keep the client's)
     contact_check_s: float = 1.0 / 30.0  # contacts are polled this often
+    drive_timestep: float = 0.0  # > 0: physics step while driving farther than fine_radius from the goal
+    fine_radius: float = 0.5  # within this of the goal (and for recoveries, stops) the scenario's step
     abort_contact_s: float = 1.0
     start_sigma_xy: float = 0.15
     start_sigma_yaw: float = 0.1
@@ -185,7 +192,8 @@ class Navigator:
         # odometry in its own frame (starts at 0): only its increments are used
         self.odom = WheelOdometry(WHEEL_RADIUS, WHEEL_SEPARATION, sim.scenario.sensors.odometry.slip_sigma,
                                   rngs["odometry"], start=(0.0, 0.0, 0.0), wheel_angles=robot.wheel_angles())
-        self.pf = ParticleFilter(grid, params.particles, rngs["pf"], laser_pose=self.laser, model=params.pf_model)
+        self.pf = ParticleFilter(grid, params.particles, rngs["pf"], laser_pose=self.laser, model=params.pf_model,
+                                 max_beams=params.pf_beams)
         self.pf.init_pose(start_guess, [params.start_sigma_xy**2] * 2 + [params.start_sigma_yaw**2])
         self.anchor = (np.asarray(start_guess, float)[:3].copy(), np.zeros(3))  # (map pose, odom pose)
         self.static = Costmap.from_grid(grid, inflation_radius=params.inflation_radius,
@@ -210,6 +218,10 @@ class Navigator:
         self.events: list[tuple[float, str]] = []
         self.backed_up_m = 0.0
         self._cycle = 0
+        self._dt = sim.time_step  # the physics step in use (see _set_timestep)
+        self._new_scan = False  # a scan not yet put into the LiDAR layer
+        self._local_cache = None  # (window corner, obstacle slice, Costmap)
+        self._goal_xy = None
 
     def log(self, what: str) -> None:
         self.events.append((round(self.t, 2), what))
@@ -224,6 +236,7 @@ class Navigator:
         self.odom.update(*self.sim.robot.wheel_angles())
         every = max(1, int(round(p.controller_hz / p.lidar_hz)))
         new_scan = force_scan or cycle % every == 0
+        self._new_scan = self._new_scan or new_scan
         if new_scan:
             t0 = time.perf_counter()
             self.scan = self.lidar.scan(self.sim.lidar_pose(), self.rngs["lidar"])
@@ -256,7 +269,8 @@ class Navigator:
     def _update_costmaps(self, cycle: int, est) -> None:
         p = self.p
         t0 = time.perf_counter()
-        if self.scan is not None:
+        if self.scan is not None and self._new_scan:  # each scan once, at the pose it was taken from
+            self._new_scan = False
             c, s = math.cos(est[2]), math.sin(est[2])
             lx, ly, lt = self.laser
             sensor = (est[0] + c * lx - s * ly, est[1] + s * lx + c * ly, est[2] + lt)
@@ -304,10 +318,16 @@ class Navigator:
         H, W = self.static.shape
         r0, q0 = int(np.clip(c0[0] - n // 2, 0, max(0, H - n))), int(np.clip(c0[1] - n // 2, 0, max(0, W - n)))
         sl = (slice(r0, r0 + n), slice(q0, q0 + n))
-        origin = (self.static.origin[0] + q0 * res, self.static.origin[1] + r0 * res)
-        cm = Costmap(self.static.static[sl], res, origin, obstacles=self.obstacles()[sl],
-                     inscribed_radius=self.static.inscribed_radius, inflation_radius=self.p.inflation_radius,
-                     cost_scaling=self.p.cost_scaling)
+        obst = self.lidar_layer.obstacles[sl] | self.cam_layer[sl]
+        c = self._local_cache
+        if c is not None and c[0] == (r0, q0) and np.array_equal(c[1], obst):
+            cm = c[2]  # same window, same obstacles: the same inflated costmap (read-only use)
+        else:
+            origin = (self.static.origin[0] + q0 * res, self.static.origin[1] + r0 * res)
+            cm = Costmap(self.static.static[sl], res, origin, obstacles=obst,
+                         inscribed_radius=self.static.inscribed_radius, inflation_radius=self.p.inflation_radius,
+                         cost_scaling=self.p.cost_scaling)
+            self._local_cache = ((r0, q0), obst, cm)
         self.timings["costmap_s"] += time.perf_counter() - t0
         return cm
 
@@ -333,10 +353,29 @@ class Navigator:
         return r
 
     # ------------------------------------------------------------------ acting
-    def _actuate(self, v_cmd: float, w_cmd: float, period: float) -> bool:
-        """Run the physics for one control period; returns False if contact lasted too long."""
+    def _set_timestep(self, dt: float) -> None:
+        if dt != self._dt:
+            import pybullet as pb
+
+            pb.setPhysicsEngineParameter(fixedTimeStep=float(dt), physicsClientId=self.sim.client)
+            self._dt = dt
+
+    def _timestep_for(self, coarse: bool) -> float:
+        """``drive_timestep`` while driving farther than ``fine_radius`` from the goal, else the
+        scenario's step (the final approach, the rotation to the goal yaw and the settling
+        need the fine step for millimetre accuracy)."""
+        p, fine = self.p, self.sim.time_step
+        if not coarse or p.drive_timestep <= 0 or self._goal_xy is None:
+            return fine
+        d = math.hypot(self.last_pose[0] - self._goal_xy[0], self.last_pose[1] - self._goal_xy[1])
+        return max(fine, p.drive_timestep) if d > p.fine_radius else fine
+
+    def _actuate(self, v_cmd: float, w_cmd: float, period: float, coarse: bool = False) -> bool:
+        """Run the physics for one control period; returns False if contact lasted too long.
+        ``coarse``: the drive step may be used (see ``_timestep_for``)."""
         t0 = time.perf_counter()
-        sim, dt = self.sim, self.sim.time_step
+        self._set_timestep(self._timestep_for(coarse))
+        sim, dt = self.sim, self._dt
         n = max(1, int(round(period / dt)))
         dv, dw = self.p.acc_x * dt, self.p.acc_theta * dt
         every = max(1, int(round(self.p.contact_check_s / dt)))
@@ -385,6 +424,7 @@ class Navigator:
     def go_to(self, goal) -> NavResult:
         p = self.p
         goal = np.asarray(goal, dtype=float)
+        self._goal_xy = (float(goal[0]), float(goal[1]))
         period = 1.0 / p.controller_hz
         cycle = 0
         est = self._sense(cycle, goal)
@@ -458,7 +498,7 @@ class Navigator:
                     continue
             else:
                 blocked_since = None
-            if not self._actuate(cmd.v, cmd.w, period):
+            if not self._actuate(cmd.v, cmd.w, period, coarse=not self.dwa.latched):
                 self.stop()
                 return self._result(False, "collision", "robot stuck in contact with " +
                                     ", ".join(self.collided_with), planned, replans, recoveries)
