@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+import functools
 import hashlib
 import json
 from dataclasses import dataclass, field
@@ -46,6 +48,12 @@ def available(folder: str) -> list[str]:
 
 
 def tray_catalogue() -> dict[str, dict]:
+    """robot_models/trays.yaml (parsed once per process; callers get their own copy)."""
+    return copy.deepcopy(_tray_catalogue())
+
+
+@functools.cache
+def _tray_catalogue() -> dict[str, dict]:
     path = robot_models_dir() / "trays.yaml"
     if not path.exists():
         return {}
