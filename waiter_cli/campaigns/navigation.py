@@ -35,20 +35,16 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, Field
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
 from waiter_cli.config.loader import deep_merge
+from waiter_cli.config.scenario import Pose2D
+from waiter_cli.config.world import Strict
 
 
-class _M(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class Goal(_M):
-    x: float
-    y: float
-    yaw: float = 0.0
+_M = Strict  # parameter models reject unknown keys, like the config files
+Goal = Pose2D
 
 
 class NavSettings(_M):
