@@ -37,6 +37,9 @@ class RobotSetup(Strict):
     start: Pose2D = Pose2D(x=2.0, y=5.38, yaw=math.pi / 2)
     start_jitter: Jitter = Jitter()
     ptu: PTU = PTU()
+    arms: Literal["active", "frozen"] = Field(
+        "active", description="frozen: arms rigid in their folded pose (3x cheaper physics; for campaigns "
+        "that never move them, e.g. navigation)")
 
 
 class TraySetup(Strict):

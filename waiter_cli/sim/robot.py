@@ -64,6 +64,8 @@ class Phoebe:
     limits: DriveLimits = field(default_factory=DriveLimits)
     _joint_info: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
     _braked: bool = False
+    _fixed: set = field(default_factory=set)            # names of fixed joints
+    frozen_arm_q: dict[str, np.ndarray] | None = None   # the arms' values when loaded frozen
     BRAKE_SPEED: ClassVar[float] = 0.05  # rad/s: below this a (0, 0) command brakes
     # PyBullet position motors settle with an offset ~ (joint accel. under load) dt^2 / kp;
     # kp = 1 keeps it below ~1 mrad for the light wrist/yaw joints (0.1 gives ~9 mrad)
@@ -73,15 +75,26 @@ class Phoebe:
     @classmethod
     def load(cls, client: int, pose_xy_yaw=(0.0, 0.0, 0.0), fixed_base: bool = False,
              arm_q: dict[str, np.ndarray] | None = None, z: float = 0.0,
-             limits: DriveLimits | None = None) -> "Phoebe":
+             limits: DriveLimits | None = None, frozen_arms: bool = False) -> "Phoebe":
         """Load the robot with base_footprint at (x, y, z) and heading yaw.
 
         ``arm_q`` maps side -> 7 joint values; by default the right arm is in the
         thesis "down" pose [1.50, -1.57, 0, 0, 0, 0, 0] and the left arm in its mirror.
+        ``frozen_arms``: arms and fingers rigid at those values (see sim/frozen.py), for
+        campaigns that never move them; about 3x cheaper physics steps.
         """
         x, y, yaw = pose_xy_yaw
+        if arm_q is None:
+            arm_q = {"right": DOWN_RIGHT, "left": mirror_right_to_left(DOWN_RIGHT)}
+        urdf = robot_models_dir() / "phoebe.urdf"
+        if frozen_arms:
+            from waiter_cli.sim.frozen import frozen_urdf
+
+            values = {n: float(v) for side, q in arm_q.items() for n, v in zip(ARM_JOINTS[side], q)}
+            values.update({f: 0.0 for side in SIDES for f in finger_joints(side)})
+            urdf = frozen_urdf(values)
         body = p.loadURDF(
-            str(robot_models_dir() / "phoebe.urdf"), [x, y, z],
+            str(urdf), [x, y, z],
             p.getQuaternionFromEuler([0, 0, yaw]), useFixedBase=fixed_base,
             flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client)
         robot = cls(client=client, body=body, limits=limits or DriveLimits())
@@ -93,10 +106,12 @@ class Phoebe:
             robot.joints[name] = j
             robot.links[info[12].decode()] = j
             robot._joint_info[name] = (info[8], info[9], info[10], info[11])
-        if arm_q is None:
-            arm_q = {"right": DOWN_RIGHT, "left": mirror_right_to_left(DOWN_RIGHT)}
-        for side, q in arm_q.items():
-            robot._reset(ARM_JOINTS[side], q)
+            if info[2] == p.JOINT_FIXED:
+                robot._fixed.add(name)
+        robot.frozen_arm_q = {s: np.asarray(q, dtype=float) for s, q in arm_q.items()} if frozen_arms else None
+        if not frozen_arms:
+            for side, q in arm_q.items():
+                robot._reset(ARM_JOINTS[side], q)
         robot.hold()
         return robot
 
@@ -121,11 +136,12 @@ class Phoebe:
 
         This replaces PyBullet's default velocity motors of all movable joints.
         """
-        names = [n for s in SIDES for n in ARM_JOINTS[s]] + list(PTU_JOINTS)
+        names = [n for n in [n for s in SIDES for n in ARM_JOINTS[s]] + list(PTU_JOINTS) if n not in self._fixed]
         self._position_targets(names, self._positions(names))
         for s in SIDES:
-            f1, f2 = finger_joints(s)
-            self._position_targets((f1, f2), self._positions((f1, f2)), force=GRIPPER_FORCE)
+            fingers = [f for f in finger_joints(s) if f not in self._fixed]
+            if fingers:
+                self._position_targets(fingers, self._positions(fingers), force=GRIPPER_FORCE)
         self.brake()
 
     def _positions(self, names) -> np.ndarray:
@@ -136,6 +152,8 @@ class Phoebe:
     # ------------------------------------------------------------------- arms
     def set_arm_positions(self, side: str, q7, reset: bool = False) -> None:
         """Command the 7 arm joints (reset=True teleports them and holds them there)."""
+        if self.frozen_arm_q is not None:
+            raise RuntimeError("this robot was loaded with frozen arms; they cannot move")
         q7 = np.asarray(q7, dtype=float)
         if q7.shape != (7,):
             raise ValueError(f"expected 7 arm joint values, got shape {q7.shape}")
@@ -144,6 +162,8 @@ class Phoebe:
         self._position_targets(ARM_JOINTS[side], q7)
 
     def arm_positions(self, side: str) -> np.ndarray:
+        if self.frozen_arm_q is not None:
+            return self.frozen_arm_q[side].copy()
         return self._positions(ARM_JOINTS[side])
 
     def set_gripper(self, side: str, opening_q: float, force: float = GRIPPER_FORCE,

@@ -256,7 +256,7 @@ def build_world(client: int, scenario: Scenario, world: World, rng: np.random.Ge
     tj = draw_jitter(rng, scenario.tray.jitter if scenario.tray else Jitter())
     st = scenario.robot.start
     start = (st.x + rj[0], st.y + rj[1], _wrap(st.yaw + rj[2]))
-    robot = Phoebe.load(client, start)
+    robot = Phoebe.load(client, start, frozen_arms=scenario.robot.arms == "frozen")
     mark_robot(client, robot.body)
     robot.set_ptu(scenario.robot.ptu.pan, scenario.robot.ptu.tilt, reset=True)
 
