@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from waiter_cli.report.figures import pyplot, save_figure
+
 THESIS = {"Tray1": (30, 24), "Tray2": (30, 17)}
 
 
@@ -100,10 +102,7 @@ def manipulation_summary(rows: list[dict]) -> dict:
 
 
 def manipulation_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -121,10 +120,7 @@ def manipulation_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> 
         a2.set_xlabel("simulated time (s)")
         a1.legend(fontsize=7)
         a1.set_title("Tray tilt and height over the pick and place")
-        fig.tight_layout()
-        paths.append(out_dir / "tilt.png")
-        fig.savefig(paths[-1], dpi=110)
-        plt.close(fig)
+        paths.append(save_figure(fig, out_dir / "tilt.png"))
     fig, ax = plt.subplots(figsize=(8, 4))
     confs = list(_by_config(rows))
     stages = sorted({r.get("failure_stage") or r["status"] for r in rows if r["status"] != "pass"})
@@ -140,8 +136,5 @@ def manipulation_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> 
     ax.set_title("Failures by stage")
     if stages:
         ax.legend()
-    fig.tight_layout()
-    paths.append(out_dir / "failures.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(save_figure(fig, out_dir / "failures.png"))
     return paths

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from waiter_cli.report.figures import pyplot, save_figure
+
 T7_COLUMNS = ["goal_x", "goal_y", "goal_theta", "achieved_x", "achieved_y", "achieved_theta"]
 
 
@@ -133,10 +135,7 @@ def table8(rows: list[dict], resolved: dict) -> str:
 
 
 def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path, scatter: bool) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     from waiter_cli.campaigns.navigation import load_nav_map
     from waiter_cli.config.resolve import load_world
@@ -188,11 +187,7 @@ def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Pa
     ax.set_title("map, planned (dashed) and driven (solid, ground truth) paths", fontsize=9)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    fig.tight_layout()
-    p = out_dir / "paths.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    written.append(p)
+    written.append(save_figure(fig, out_dir / "paths.png"))
     if scatter and rows:
         fig, ax = plt.subplots(figsize=(5, 5))
         gx, gy, gt = rows[0]["goal_x"], rows[0]["goal_y"], rows[0]["goal_theta"]
@@ -221,9 +216,5 @@ def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Pa
         ax.set_ylabel("y - goal y (mm)")
         ax.legend(fontsize=8)
         ax.set_title("achieved poses around the goal", fontsize=9)
-        fig.tight_layout()
-        p = out_dir / "achieved_poses.png"
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
-        written.append(p)
+        written.append(save_figure(fig, out_dir / "achieved_poses.png"))
     return written

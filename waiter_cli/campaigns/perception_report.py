@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from waiter_cli.report.figures import pyplot, save_figure
+
 AXES = ("x", "y", "z")
 SIDES = ("left", "right")
 TABLE5_COLUMNS = [f"{s}_{kind}_{a}" for s in SIDES for kind in ("actual", "computed") for a in AXES]
@@ -88,10 +90,7 @@ def perception_terminal_table(rows: list[dict]) -> str:
 
 
 def perception_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     written = []
     trials = [r["trial"] + 1 for r in rows]
@@ -107,11 +106,7 @@ def perception_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> li
     axs[0].set_ylabel("computed - actual (mm)")
     axs[1].legend(loc="best", fontsize=8)
     fig.suptitle("Variation of the computed handle positions (cf. thesis Fig. 25)")
-    fig.tight_layout()
-    p = out_dir / "variation.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    written.append(p)
+    written.append(save_figure(fig, out_dir / "variation.png"))
     arts = sorted(Path(artifacts_dir).glob("trial_*.npz")) if Path(artifacts_dir).exists() else []
     if arts:
         written.append(_cloud_plot(arts[0], out_dir / "segmented_cloud.png", plt))
@@ -149,7 +144,5 @@ def _cloud_plot(npz: Path, out: Path, plt) -> Path:
         ax.grid(alpha=0.3)
     axs[0].legend(loc="upper right", fontsize=7, markerscale=8)
     fig.suptitle(f"Segmented cloud, {npz.stem.replace('_', ' ')}")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save_figure(fig, out)
     return out

@@ -10,8 +10,11 @@ log-odds grid at the pose of noisy wheel odometry corrected by scan-to-map ICP.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
+
+from waiter_cli.report.figures import pyplot, save_figure
 
 from .grid import OccupancyGrid, rasterise_world
 
@@ -74,7 +77,6 @@ def truth_grid(world, z: float = 0.301, resolution: float = 0.05, extra_objects=
 
 
 # ---------------------------------------------------------------------------- mapping loop
-from dataclasses import dataclass, field  # noqa: E402
 
 
 @dataclass
@@ -303,10 +305,7 @@ def build_map(world, scenario=None, params: MapParams | None = None, seed: int =
 
 def plot_map(result: MapResult, path) -> None:
     """PNG of the map with the true, estimated and odometry-only trajectories."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     g = result.grid
     img = np.full(g.data.shape, 0.6)
@@ -324,6 +323,4 @@ def plot_map(result: MapResult, path) -> None:
     ax.legend(fontsize=7, loc="upper right")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path)

@@ -81,10 +81,9 @@ def _draw_tray(ax, T_tray: np.ndarray, info: dict | None) -> None:
 
 
 def render_scene(scenario: Scenario, world: World, out_png: Path) -> Path:
-    import matplotlib
+    from waiter_cli.report.figures import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     from waiter_cli.sim.camera import DepthCamera
     from waiter_cli.sim.client import open_client
