@@ -60,7 +60,7 @@ import numpy as np
 from .costmap import INSCRIBED, PHOEBE_FOOTPRINT, Costmap, pad_polygon, points_in_polygon
 from .dwa import DWAParams, DWAPlanner, angle_diff
 from .grid import OccupancyGrid, beam_endpoints, ray_cells
-from .localisation import ParticleFilter
+from .localisation import ParticleFilter, wrap
 from .planner import GOAL_TOO_CLOSE, PlanResult, path_length, plan
 from .scanmatch import ScanReference, map_points, match, scan_points
 
@@ -145,18 +145,14 @@ class NavResult:
 
 def compose(a, b) -> np.ndarray:
     c, s = math.cos(a[2]), math.sin(a[2])
-    return np.array([a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], _wrap(a[2] + b[2])])
+    return np.array([a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], wrap(a[2] + b[2])])
 
 
 def relative(a, b) -> np.ndarray:
     """a^-1 * b."""
     c, s = math.cos(a[2]), math.sin(a[2])
     dx, dy = b[0] - a[0], b[1] - a[1]
-    return np.array([c * dx + s * dy, -s * dx + c * dy, _wrap(b[2] - a[2])])
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
+    return np.array([c * dx + s * dy, -s * dx + c * dy, wrap(b[2] - a[2])])
 
 
 def _ramp(cur: float, target: float, step: float) -> float:
@@ -262,7 +258,7 @@ class Navigator:
             return est
         cr, sr = math.cos(res.dyaw), math.sin(res.dyaw)
         new = np.array([cr * est[0] - sr * est[1] + res.dx, sr * est[0] + cr * est[1] + res.dy,
-                        _wrap(est[2] + res.dyaw)])
+                        wrap(est[2] + res.dyaw)])
         self.anchor = (new.copy(), odom.copy())
         return new
 

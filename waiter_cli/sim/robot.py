@@ -18,6 +18,7 @@ import pybullet as p
 
 from waiter_cli.kinematics.phoebe import ARM_JOINTS, DOWN_RIGHT, mirror_right_to_left
 from waiter_cli.paths import robot_models_dir
+from waiter_cli.sim.camera import pose_matrix
 from waiter_cli.sim.lidar import ROBOT_GROUP
 
 WHEEL_RADIUS = 0.095
@@ -46,13 +47,6 @@ class DriveLimits:
     # N m per wheel motor: 1.5 gives ~1.9 m/s^2 without wheel slip on a mu 0.5 floor;
     # much more makes the wheels spin up and slip on a velocity step (yaw kicks)
     wheel_force: float = 1.5
-
-
-def _pose_matrix(pos, quat) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3] = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
-    T[:3, 3] = pos
-    return T
 
 
 @dataclass
@@ -295,7 +289,7 @@ class Phoebe:
         else:
             st = p.getLinkState(self.body, idx, computeForwardKinematics=True, **self._cid())
             pos, quat = st[4], st[5]
-        return _pose_matrix(pos, quat)
+        return pose_matrix(pos, quat)
 
     def link_pose_in_base(self, name: str) -> np.ndarray:
         """4x4 pose of a link frame relative to base_footprint."""
