@@ -120,17 +120,10 @@ def test_sigkill_mid_campaign_then_resume(tmp_path, write_yaml):
     assert done_at_kill <= committed
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
-    # the resumed driver's workers log under the resumed driver's pid
-    resumed_pid_lines = [ln.split() for ln in log.read_text().splitlines()]
-    by_pid: dict[str, list[int]] = {}
-    for pid, trial in resumed_pid_lines:
-        by_pid.setdefault(pid, []).append(int(trial))
     rows = list(csv.DictReader(open(tmp_path / "st" / "trials.csv")))
     assert sorted(int(r["trial"]) for r in rows) == list(range(12))
-    second_run = [t for pid, ts in by_pid.items() for t in ts if t not in committed]
-    assert set(second_run) | committed == set(range(12))
-    # no committed trial ran again after the kill: every trial committed before the kill
-    # appears exactly once in the execution log
-    all_runs = [t for ts in by_pid.values() for t in ts]
+    # every trial ran, and none committed before the kill ran again after it
+    all_runs = [int(line.split()[1]) for line in log.read_text().splitlines()]
+    assert set(all_runs) == set(range(12))
     for t in committed:
         assert all_runs.count(t) == 1, (t, all_runs)

@@ -22,9 +22,8 @@ def _node_lines(node: yaml.Node, path: tuple, out: Lines) -> None:
     if isinstance(node, yaml.MappingNode):
         for key, value in node.value:
             k = key.value
-            out[path + (k,)] = key.start_mark.line + 1
             _node_lines(value, path + (k,), out)
-            out[path + (k,)] = key.start_mark.line + 1
+            out[path + (k,)] = key.start_mark.line + 1  # a field's line is its key's line
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
             _node_lines(item, path + (i,), out)
