@@ -5,8 +5,8 @@ Each control cycle: the dynamic window is the velocities reachable within one pe
 (plus zero) constant-velocity unicycle rollouts of ``sim_time`` are integrated exactly
 (arcs) every ``sim_granularity`` metres / ``angular_sim_granularity`` radians. Samples
 slower than ``min_trans_vel`` that also turn slower than ``min_rot`` are dropped (ROS). A
-rollout is illegal if at any step the footprint outline (padded by ``footprint_padding``,
-sampled every half cell) touches a lethal or unknown cell (ROS ``CostmapModel``) or, a
+rollout is illegal if at any step the footprint outline (padded by ``footprint_padding``;
+its cells looked up in a table, see :mod:`.footprint`) touches a lethal or unknown cell (ROS ``CostmapModel``) or, a
 little stricter than ROS, the robot centre is on an inscribed cell. Legal rollouts are
 scored like ROS, distances in metres::
 
@@ -45,8 +45,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .costmap import (INSCRIBED, LETHAL, PHOEBE_FOOTPRINT, Costmap, circumscribed_radius, pad_polygon,
-                      polygon_outline)
+from .costmap import INSCRIBED, LETHAL, PHOEBE_FOOTPRINT, Costmap, circumscribed_radius, pad_polygon
+from .footprint import outline_table
 
 
 @dataclass
@@ -112,7 +112,6 @@ class DWAPlanner:
         self.p = params or DWAParams()
         self._footprint = pad_polygon(self.p.footprint, self.p.footprint_padding)
         self._r_circ = circumscribed_radius(self._footprint)
-        self._outlines: dict[float, np.ndarray] = {}
         self._latched_goal: tuple[float, float] | None = None
 
     def reset(self) -> None:
@@ -129,42 +128,53 @@ class DWAPlanner:
         cached = getattr(cm, "_dwa_prep", None)
         if cached is not None and cached[0] is cm.costs and cached[1] is cm.distance:
             return cached[2]  # the same costmap as last cycle (the navigator caches unchanged windows)
-        pad = int(np.ceil((self._r_circ + 0.1) / cm.resolution)) + 2
-        if cm.resolution not in self._outlines:  # outline sampled every half cell
-            self._outlines[cm.resolution] = polygon_outline(self._footprint, 0.5 * cm.resolution).astype(np.float32)
-        costs = np.pad(cm.costs, pad, constant_values=255)
+        table = outline_table(self._footprint, cm.resolution)
+        pad = max(int(np.ceil((self._r_circ + 0.1) / cm.resolution)) + 2, table.reach + 1)
+        H, W = cm.costs.shape
+        costs = np.full((H + 2 * pad, W + 2 * pad), 255, dtype=np.uint8)  # (np.pad is ~10x slower)
+        costs[pad:pad + H, pad:pad + W] = cm.costs
+        dist = np.zeros(costs.shape, dtype=np.float32)
+        dist[pad:pad + H, pad:pad + W] = cm.distance
         prep = {"pad": pad, "inv": 1.0 / cm.resolution, "ox": cm.origin[0], "oy": cm.origin[1],
-                "shape": costs.shape, "costs": costs.ravel(),
-                "dist": np.pad(cm.distance, pad, constant_values=0.0).ravel(),
+                "shape": costs.shape, "costs": costs.ravel(), "dist": dist.ravel(),
                 "near": self._r_circ + cm.inflation_radius + 2 * cm.resolution,
-                "outline": self._outlines[cm.resolution]}
+                "table": table, "offsets": table.flat_offsets(costs.shape[1])}
         cm._dwa_prep = (cm.costs, cm.distance, prep)
         return prep
 
     @staticmethod
-    def _flat(prep: dict, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        Hp, Wp = prep["shape"]
+    def _cells(prep: dict, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Fractional (column, row) coordinates in the padded grid."""
         inv = np.float32(prep["inv"])
-        c = ((x - np.float32(prep["ox"])) * inv + np.float32(prep["pad"])).astype(np.int32)
-        r = ((y - np.float32(prep["oy"])) * inv + np.float32(prep["pad"])).astype(np.int32)
+        fx = (x - np.float32(prep["ox"])) * inv + np.float32(prep["pad"])
+        fy = (y - np.float32(prep["oy"])) * inv + np.float32(prep["pad"])
+        return fx, fy
+
+    @classmethod
+    def _flat(cls, prep: dict, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return cls._flat_of(prep, *cls._cells(prep, x, y))
+
+    @staticmethod
+    def _flat_of(prep: dict, fx: np.ndarray, fy: np.ndarray) -> np.ndarray:
+        Hp, Wp = prep["shape"]
+        c, r = fx.astype(np.int32), fy.astype(np.int32)
         np.minimum(np.maximum(c, 0, out=c), Wp - 1, out=c)  # (np.clip has a larger call overhead)
         np.minimum(np.maximum(r, 0, out=r), Hp - 1, out=r)
         return r * Wp + c
 
     def evaluate(self, poses: np.ndarray, cm: Costmap | dict) -> tuple[np.ndarray, np.ndarray]:
         """Per pose ``(..., 3)``: legal flag and footprint cost (max of the centre cell and
-        the outline cells)."""
+        the outline cells, from the outline table)."""
         prep = cm if isinstance(cm, dict) else self._prepare(cm)
         flat = poses.reshape(-1, 3).astype(np.float32)
-        i = self._flat(prep, flat[:, 0], flat[:, 1])
+        fx, fy = self._cells(prep, flat[:, 0], flat[:, 1])
+        i = self._flat_of(prep, fx, fy)
         cost = prep["costs"].take(i).astype(np.int32)
         legal = cost < INSCRIBED
         near = np.flatnonzero(legal & (prep["dist"].take(i) <= prep["near"]))
-        if len(near):
-            q = flat[near]
-            co, si = np.cos(q[:, 2:3]), np.sin(q[:, 2:3])
-            ox, oy = prep["outline"][:, 0], prep["outline"][:, 1]
-            j = self._flat(prep, q[:, :1] + co * ox - si * oy, q[:, 1:2] + si * ox + co * oy)
+        if len(near):  # legal centres are inside the window: the outline stays inside the padding
+            rows = prep["table"].codes(fx[near], fy[near], flat[near, 2])
+            j = prep["offsets"][rows] + i[near, None]
             oc = prep["costs"].take(j).max(axis=1).astype(np.int32)
             legal[near[oc >= LETHAL]] = False
             cost[near] = np.maximum(cost[near], oc)
@@ -190,9 +200,9 @@ class DWAPlanner:
         vs = np.linspace(max(p.min_vel_x, v0 - p.acc_x * dt), min(p.max_vel_x, v0 + p.acc_x * dt), p.vx_samples)
         wlo, whi = max(-p.max_rot, w0 - p.acc_theta * dt), min(p.max_rot, w0 + p.acc_theta * dt)
         ws = np.linspace(wlo, whi, p.vth_samples)
-        if wlo <= 0.0 <= whi:
-            ws = np.unique(np.r_[ws, 0.0])
-        V, Wv = (m.ravel() for m in np.meshgrid(vs, ws))
+        if wlo <= 0.0 <= whi and not (ws == 0.0).any():
+            ws = np.sort(np.append(ws, 0.0))
+        V, Wv = np.tile(vs, len(ws)), np.repeat(ws, len(vs))  # (np.meshgrid order)
         # near the goal slower samples are allowed, so that one can stop on the goal
         min_v = min(p.min_trans_vel, max(0.01, float(np.hypot(*(goal - pose[:2]))) / p.sim_time))
         keep = (np.abs(V) >= min_v) | (np.abs(Wv) >= p.min_rot)
@@ -251,12 +261,16 @@ class DWAPlanner:
         direction = goal - (local[far[-1]] if len(far) else pose[:2])  # over >= one nose length
         nrm = np.hypot(*direction)
         front_goal = goal + (p.forward_point_distance * direction / nrm if nrm > 1e-9 else 0.0)
-        d_end, _ = cKDTree(local).query(end[:, :2])
+        tree = cKDTree(local)
         align = np.hypot(*(goal - pose[:2])) > p.forward_point_distance
         if align:  # the nose's path is the local path extended to the front goal
+            d, _ = tree.query(np.concatenate([end[:, :2], nose]))
+            d_end, d_nose = d[: len(end)], d[len(end):]
             ext = goal + (front_goal - goal) * np.linspace(0.0, 1.0, 14)[1:, None]
-            d_nose = cKDTree(np.concatenate([local, ext])).query(nose)[0]
+            d_ext = np.sqrt(((nose[:, None, :] - ext[None]) ** 2).sum(-1).min(axis=1))
+            d_nose = np.minimum(d_nose, d_ext)
         else:
+            d_end, _ = tree.query(end[:, :2])
             d_nose = 0.0
         g_end = np.hypot(*(end[:, :2] - goal).T)
         g_nose = np.hypot(*(nose - front_goal).T)

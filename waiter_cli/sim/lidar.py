@@ -50,8 +50,10 @@ class Lidar:
         ends = origin + rmax * dirs_w
         hits = p.rayTestBatch(starts.tolist(), ends.tolist(), numThreads=self.num_threads,
                               collisionFilterMask=RAY_MASK, physicsClientId=self.client)
-        arr = np.array([h[:3] for h in hits], dtype=np.float64).reshape(-1, 3)  # body, link, fraction
-        body, link, frac = arr[:, 0].astype(np.int64), arr[:, 1].astype(np.int64), arr[:, 2]
+        n = len(hits)  # each hit: (body, link, fraction, position, normal)
+        body = np.fromiter((h[0] for h in hits), np.int64, n)
+        link = np.fromiter((h[1] for h in hits), np.int64, n)
+        frac = np.fromiter((h[2] for h in hits), np.float64, n)
         ranges = np.where(body >= 0, rmin + frac * (rmax - rmin), np.inf)
         if self.robot_id is not None and np.any(body == self.robot_id):
             raise RuntimeError("lidar: a ray hit the robot itself (collision groups were changed?)")
