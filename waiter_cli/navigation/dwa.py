@@ -95,12 +95,14 @@ def angle_diff(a, b):
     return (np.asarray(a) - b + np.pi) % (2 * np.pi) - np.pi
 
 
-def rollout(pose, v, w, times) -> np.ndarray:
-    """Exact unicycle poses ``(S, n, 3)`` for constant ``v, w`` (arrays ``(S,)``) at ``times``."""
-    x0, y0, th0 = (float(c) for c in pose[:3])
-    v, w, t = np.asarray(v, float)[:, None], np.asarray(w, float)[:, None], np.asarray(times, float)[None, :]
+def rollout(pose, v, w, times, dtype=np.float64) -> np.ndarray:
+    """Exact unicycle poses ``(S, n, 3)`` for constant ``v, w`` (arrays ``(S,)``) at ``times``
+    (straight lines for ``|w| < 1e-4``: off by < 0.1 mm over 2 s at 1 m/s, where the arc
+    formula's cancellation in float32 would be worse)."""
+    x0, y0, th0 = (dtype(c) for c in pose[:3])
+    v, w, t = np.asarray(v, dtype)[:, None], np.asarray(w, dtype)[:, None], np.asarray(times, dtype)[None, :]
     th = th0 + w * t
-    straight = np.abs(w) < 1e-9
+    straight = np.abs(w) < 1e-4
     ws = np.where(straight, 1.0, w)
     x = np.where(straight, x0 + v * t * np.cos(th0), x0 + v / ws * (np.sin(th) - np.sin(th0)))
     y = np.where(straight, y0 + v * t * np.sin(th0), y0 - v / ws * (np.cos(th) - np.cos(th0)))
@@ -113,6 +115,7 @@ class DWAPlanner:
         self._footprint = pad_polygon(self.p.footprint, self.p.footprint_padding)
         self._r_circ = circumscribed_radius(self._footprint)
         self._latched_goal: tuple[float, float] | None = None
+        self._dense: tuple | None = None  # (global path key, the path densified)
 
     def reset(self) -> None:
         self._latched_goal = None
@@ -212,7 +215,7 @@ class DWAPlanner:
         n = int(np.ceil(max(np.abs(V).max() * p.sim_time / p.sim_granularity,
                             np.abs(Wv).max() * p.sim_time / p.angular_sim_granularity, 1.0)))
         times = np.arange(1, n + 1) * (p.sim_time / n)
-        traj = rollout(pose, V, Wv, times)
+        traj = rollout(pose, V, Wv, times, np.float32)  # (float32: cm-level poses, half the cost)
         # Exact branch and bound: the obstacle term is >= 0, so candidates are checked in
         # order of their path + goal score and the search stops once none can win.
         prep = self._prepare(costmap)
@@ -240,12 +243,17 @@ class DWAPlanner:
     def _local_path(self, pose, path: np.ndarray) -> np.ndarray:
         """The path densified to 2.5 cm, from the point nearest the robot up to where it
         first leaves the local window."""
-        if len(path) > 1:
+        key = (path.shape, path.tobytes())
+        if self._dense is not None and self._dense[0] == key:
+            path = self._dense[1]  # the same global path as last cycle
+        elif len(path) > 1:
+            raw = key
             seg = np.diff(path, axis=0)
             m = np.maximum(1, np.ceil(np.hypot(*seg.T) / 0.025).astype(int))
             j = np.repeat(np.arange(len(seg)), m)
             f = (np.arange(m.sum()) - np.repeat(np.cumsum(m) - m, m)) / np.repeat(m, m)
             path = np.concatenate([path[j] + seg[j] * f[:, None], path[-1:]])
+            self._dense = (raw, path)
         i = int(np.argmin(np.hypot(*(path - pose[:2]).T)))
         rest = path[i:]
         out = np.flatnonzero((np.abs(rest - pose[:2]) > 0.5 * self.p.local_window).any(axis=1))

@@ -21,6 +21,12 @@ from waiter_cli.paths import robot_models_dir
 from waiter_cli.sim.camera import pose_matrix
 from waiter_cli.sim.lidar import ROBOT_GROUP
 
+def _quat(T: np.ndarray) -> list[float]:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_matrix(T[:3, :3]).as_quat().tolist()  # x, y, z, w like PyBullet
+
+
 WHEEL_RADIUS = 0.095
 WHEEL_SEPARATION = 0.36
 SIDES = ("right", "left")
@@ -59,6 +65,9 @@ class Phoebe:
     _joint_info: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
     _braked: bool = False
     _fixed: set = field(default_factory=set)            # names of fixed joints
+    _merged: dict = field(default_factory=dict)         # merged link -> (link index it is in, 4x4 pose there)
+    _T_base_com: np.ndarray = field(default_factory=lambda: np.eye(4))  # base centre of mass in base_footprint
+    _T_com_base: np.ndarray = field(default_factory=lambda: np.eye(4))
     frozen_arm_q: dict[str, np.ndarray] | None = None   # the arms' values when loaded frozen
     BRAKE_SPEED: ClassVar[float] = 0.05  # rad/s: below this a (0, 0) command brakes
     # PyBullet position motors settle with an offset ~ (joint accel. under load) dt^2 / kp;
@@ -75,7 +84,9 @@ class Phoebe:
         ``arm_q`` maps side -> 7 joint values; by default the right arm is in the
         thesis "down" pose [1.50, -1.57, 0, 0, 0, 0, 0] and the left arm in its mirror.
         ``frozen_arms``: arms and fingers rigid at those values (see sim/frozen.py), for
-        campaigns that never move them; about 3x cheaper physics steps.
+        campaigns that never move them: their fixed links are merged, 6 links instead of
+        32, about 8x cheaper physics steps than with moving arms. Link poses are still
+        answered for every URDF link name.
         """
         x, y, yaw = pose_xy_yaw
         if arm_q is None:
@@ -86,7 +97,7 @@ class Phoebe:
 
             values = {n: float(v) for side, q in arm_q.items() for n, v in zip(ARM_JOINTS[side], q)}
             values.update({f: 0.0 for side in SIDES for f in finger_joints(side)})
-            urdf = frozen_urdf(values)
+            urdf = frozen_urdf(values)  # fixed links merged (sim/frozen.py)
         body = p.loadURDF(
             str(urdf), [x, y, z],
             p.getQuaternionFromEuler([0, 0, yaw]), useFixedBase=fixed_base,
@@ -102,6 +113,15 @@ class Phoebe:
             robot._joint_info[name] = (info[8], info[9], info[10], info[11])
             if info[2] == p.JOINT_FIXED:
                 robot._fixed.add(name)
+        # PyBullet's base pose is its centre of mass frame: merged links move it off base_footprint
+        dyn = p.getDynamicsInfo(body, -1, physicsClientId=client)
+        robot._T_base_com = pose_matrix(dyn[3], dyn[4])
+        robot._T_com_base = np.linalg.inv(robot._T_base_com)
+        if frozen_arms:
+            from waiter_cli.sim.frozen import merged_frames_of
+
+            robot._merged = {name: (robot.links[into], T) for name, (into, T) in merged_frames_of(str(urdf)).items()
+                             if name not in robot.links}
         robot.frozen_arm_q = {s: np.asarray(q, dtype=float) for s, q in arm_q.items()} if frozen_arms else None
         if not frozen_arms:
             for side, q in arm_q.items():
@@ -130,10 +150,11 @@ class Phoebe:
 
         This replaces PyBullet's default velocity motors of all movable joints.
         """
-        names = [n for n in [n for s in SIDES for n in ARM_JOINTS[s]] + list(PTU_JOINTS) if n not in self._fixed]
+        movable = [n for n in [n for s in SIDES for n in ARM_JOINTS[s]] + list(PTU_JOINTS)]
+        names = [n for n in movable if n in self.joints and n not in self._fixed]
         self._position_targets(names, self._positions(names))
         for s in SIDES:
-            fingers = [f for f in finger_joints(s) if f not in self._fixed]
+            fingers = [f for f in finger_joints(s) if f in self.joints and f not in self._fixed]
             if fingers:
                 self._position_targets(fingers, self._positions(fingers), force=GRIPPER_FORCE)
         self.brake()
@@ -255,8 +276,8 @@ class Phoebe:
     def teleport(self, pose_xy_yaw, z: float = 0.0) -> None:
         """Move base_footprint to (x, y, yaw) at rest and brake there."""
         x, y, yaw = pose_xy_yaw
-        p.resetBasePositionAndOrientation(
-            self.body, [x, y, z], p.getQuaternionFromEuler([0, 0, yaw]), **self._cid())
+        T = pose_matrix([x, y, z], p.getQuaternionFromEuler([0, 0, yaw])) @ self._T_base_com
+        p.resetBasePositionAndOrientation(self.body, T[:3, 3].tolist(), _quat(T), **self._cid())
         p.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0], **self._cid())
         self._set_wheel_anchors(False)  # drop contacts anchored at the old place
         self.brake()
@@ -277,19 +298,24 @@ class Phoebe:
     # ------------------------------------------------------------------ poses
     def base_pose(self) -> tuple[float, float, float]:
         """Ground-truth (x, y, yaw) of base_footprint in the world."""
+        T = self._base_frame()
+        return float(T[0, 3]), float(T[1, 3]), float(math.atan2(T[1, 0], T[0, 0]))
+
+    def _base_frame(self) -> np.ndarray:
         pos, quat = p.getBasePositionAndOrientation(self.body, **self._cid())
-        R = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        return float(pos[0]), float(pos[1]), float(math.atan2(R[1, 0], R[0, 0]))
+        T = pose_matrix(pos, quat)
+        return T @ self._T_com_base
 
     def link_pose(self, name: str) -> np.ndarray:
-        """4x4 world pose of a URDF link frame (not its centre of mass)."""
-        idx = self.links[name]
-        if idx == -1:  # base_footprint: its inertial frame is the link frame
-            pos, quat = p.getBasePositionAndOrientation(self.body, **self._cid())
+        """4x4 world pose of a URDF link frame (not its centre of mass); links merged into
+        another (frozen arms) from the fixed pose in it."""
+        idx, T_in = (self.links[name], None) if name in self.links else self._merged[name]
+        if idx == -1:
+            T = self._base_frame()
         else:
             st = p.getLinkState(self.body, idx, computeForwardKinematics=True, **self._cid())
-            pos, quat = st[4], st[5]
-        return pose_matrix(pos, quat)
+            T = pose_matrix(st[4], st[5])
+        return T if T_in is None else T @ T_in
 
     def link_pose_in_base(self, name: str) -> np.ndarray:
         """4x4 pose of a link frame relative to base_footprint."""
