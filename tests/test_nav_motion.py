@@ -167,3 +167,34 @@ def test_particle_filter_motion_model_and_resampling():
     pf.resample()
     assert all(any(np.array_equal(p, k) for k in kept) for p in pf.particles[::97])
     assert np.allclose(pf.weights, 1.0 / pf.n)
+
+
+def test_footprint_table_finds_an_obstacle_anywhere_under_the_outline():
+    """The outline cells come from a table (sub-cell position x heading bin, off by at most
+    1 cm): an obstacle cell under the exact outline, anywhere along it where the outline
+    passes more than 1 cm inside the cell, makes the pose illegal; the obstacle 1.5 cells
+    further out does not."""
+    from waiter_cli.navigation.costmap import OccupancyGrid, polygon_outline
+
+    dwa = DWAPlanner()
+    rng = np.random.default_rng(7)
+    outline = polygon_outline(dwa._footprint, 0.002)
+    for _ in range(60):
+        pose = np.r_[rng.uniform(2.4, 2.6, 2), rng.uniform(-np.pi, np.pi)]
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        pts = pose[:2] + outline @ np.array([[c, s], [-s, c]])  # the exact outline
+        frac = pts / 0.05 - np.floor(pts / 0.05)
+        inner = np.flatnonzero(((frac > 0.21) & (frac < 0.79)).all(axis=1))  # > 1.05 cm from cell borders
+        hit = pts[rng.choice(inner)]
+        data = np.zeros((100, 100), np.int8)
+        data[int(hit[1] / 0.05), int(hit[0] / 0.05)] = 100
+        cm = Costmap.from_grid(OccupancyGrid(data, 0.05))
+        legal, _ = dwa.evaluate(pose[None], cm)
+        assert not legal[0], (pose, hit)
+        # the same obstacle pushed 1.5 cells out from the centre, beyond the outline
+        away = hit + (hit - pose[:2]) / np.linalg.norm(hit - pose[:2]) * 0.075
+        data[:] = 0
+        data[int(away[1] / 0.05), int(away[0] / 0.05)] = 100
+        legal, _ = dwa.evaluate(pose[None], Costmap.from_grid(OccupancyGrid(data, 0.05)))
+        inside = np.linalg.norm(away - pose[:2]) < np.linalg.norm(hit - pose[:2])
+        assert legal[0] or inside, (pose, away)
