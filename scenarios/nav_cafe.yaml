@@ -9,7 +9,7 @@ description: Phoebe in the middle of the cafe, 4.5 m from the Table 7 goal (2.0,
 robot:
   start: {x: 0.0, y: 1.5, yaw: 1.0}
   start_jitter: {xy: 0.2, yaw_deg: 10.0}
-  arms: frozen    # the arms stay folded while driving: rigid, 3x cheaper physics
+  arms: frozen    # the arms stay folded while driving: rigid, merged into 6 links (sim/frozen.py), ~8x cheaper physics
 sensors:
   camera: {width: 80, height: 60}
   lidar: {beams: 360, fov_deg: 171.887, range_max: 30.0, period_s: 0.2}

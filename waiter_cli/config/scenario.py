@@ -38,7 +38,7 @@ class RobotSetup(Strict):
     start_jitter: Jitter = Jitter()
     ptu: PTU = PTU()
     arms: Literal["active", "frozen"] = Field(
-        "active", description="frozen: arms rigid in their folded pose (3x cheaper physics; for campaigns "
+        "active", description="frozen: arms rigid in their folded pose (links merged, ~8x cheaper physics; for campaigns "
         "that never move them, e.g. navigation)")
 
 
