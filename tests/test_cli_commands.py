@@ -49,6 +49,10 @@ def test_report_collects_campaigns(tmp_path, write_yaml):
     assert res.exit_code == 0, res.output
     text = (tmp_path / "res" / "report.md").read_text()
     assert "## st" in text and "| trials | pass | fail | error |" in text
+    page = (tmp_path / "res" / "report.html").read_text()
+    assert "<h2>st</h2>" in page and '<th style="text-align:right">trials</th>' in page
+    tex = (tmp_path / "res" / "st" / "table.tex").read_text()  # written with table.md by the run
+    assert r"\begin{tabular}{rrrr}" in tex and r"\textbf{trials} & \textbf{pass}" in tex
 
 
 def test_report_on_empty_folder_is_a_user_error(tmp_path):

@@ -1,4 +1,4 @@
-"""``waiter report DIR``: every campaign folder under DIR into one Markdown report."""
+"""``waiter report DIR``: every campaign folder under DIR into one report, ``report.md`` and ``report.html``."""
 
 from __future__ import annotations
 
@@ -39,5 +39,9 @@ def write_report(root: Path) -> Path:
         for png in sorted((d / "plots").glob("*.png")):
             parts += [f"![{png.stem}]({(rel / 'plots' / png.name).as_posix()})", ""]
     out = root / "report.md"
-    out.write_text("\n".join(parts))
+    text = "\n".join(parts)
+    out.write_text(text)
+    from waiter_cli.report.render import to_html
+
+    (root / "report.html").write_text(to_html(text, f"waiter report: {root.resolve().name}"))
     return out

@@ -1,4 +1,4 @@
-"""trials.csv, summary.json, table.md and plots/, (re)written from the rows at the end."""
+"""trials.csv, summary.json, table.md (and the same as table.tex) and plots/, (re)written from the rows at the end."""
 
 from __future__ import annotations
 
@@ -67,7 +67,11 @@ def write_outputs(out_dir: Path, resolved_dict: dict, rows: list[dict], total: i
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
     title = f"# {resolved_dict['campaign']['name']} ({resolved_dict['campaign']['kind']}, " \
             f"profile {resolved_dict['campaign']['profile']})\n\n"
-    (out_dir / "table.md").write_text(title + kind.tables(rows, resolved_dict))
+    table = title + kind.tables(rows, resolved_dict)
+    (out_dir / "table.md").write_text(table)
+    from waiter_cli.report.render import to_latex
+
+    (out_dir / "table.tex").write_text(to_latex(table))
     plots_dir = out_dir / "plots"
     plots_dir.mkdir(exist_ok=True)
     if rows:
