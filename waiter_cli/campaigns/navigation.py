@@ -189,7 +189,7 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavSetting
         "planned_length_m": round(res.planned_length_m, 3), "max_speed": round(res.max_speed, 3),
         "replans": res.replans, "recoveries": res.recoveries, "backed_up_m": round(res.backed_up_m, 3),
         "start_x": round(start[0], 4), "start_y": round(start[1], 4), "start_yaw": round(start[2], 4),
-        "sim_per_wall": round(res.sim_s / wall, 2) if wall > 0 else 0.0,
+        "drive_wall_s": round(wall, 3),  # world building + navigation (nav_time_s / drive_wall_s: the speed-up)
     }
     m.update({k: round(v, 4) for k, v in res.timings.items()})
     arts = {}

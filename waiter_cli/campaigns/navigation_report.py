@@ -79,10 +79,14 @@ def table7_summary(rows: list[dict]) -> dict:
     out = {"trials": len(rows), "pass": sum(r["status"] == "pass" for r in rows),
            "reached": sum(bool(r.get("reached")) for r in rows),
            "collisions": int(sum(int(r.get("collisions") or 0) for r in rows))}
-    for k in ("pos_error_mm", "yaw_error_rad", "loc_error_mm", "nav_time_s", "path_length_m", "sim_per_wall"):
-        v = _vals([r for r in rows if r.get("reached")], k)
+    reached = [r for r in rows if r.get("reached")]
+    for k in ("pos_error_mm", "yaw_error_rad", "loc_error_mm", "nav_time_s", "path_length_m"):
+        v = _vals(reached, k)
         if len(v):
             out[f"{k}_mean"], out[f"{k}_max"] = float(np.mean(v)), float(np.max(v))
+    speed = [float(r["nav_time_s"]) / float(r["drive_wall_s"]) for r in reached if float(r.get("drive_wall_s") or 0) > 0]
+    if speed:  # simulated seconds per wall second (a timing: differs run to run)
+        out["sim_per_wall_median"], out["sim_per_wall_min"] = float(np.median(speed)), float(np.min(speed))
     return out
 
 
