@@ -21,6 +21,8 @@ Everything random comes from the ``numpy.random.Generator`` passed in.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -191,3 +193,15 @@ class ParticleFilter:
         dev[:, 2] = wrap(dev[:, 2])
         cov = (dev * w[:, None]).T @ dev
         return PoseEstimate(mean, cov, self.n_eff())
+
+
+def compose(a, b) -> np.ndarray:
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return np.array([a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], wrap(a[2] + b[2])])
+
+
+def relative(a, b) -> np.ndarray:
+    """a^-1 * b."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return np.array([c * dx + s * dy, -s * dx + c * dy, wrap(b[2] - a[2])])

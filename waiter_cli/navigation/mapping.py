@@ -160,7 +160,9 @@ def build_map(world, scenario=None, params: MapParams | None = None, seed: int =
     from .costmap import Costmap
     from .dwa import DWAParams, DWAPlanner
     from .grid import LogOddsMap, occupied_f1
-    from .navigator import _ramp, compose, relative, surface_points
+    from .localisation import compose, relative
+    from .navigator import _ramp
+    from .scanmatch import surface_points
     from .planner import START_IN_COLLISION, plan
     from .scanmatch import ScanReference, match, scan_points
 

@@ -29,7 +29,8 @@ One control cycle (``controller_hz``, 10 Hz):
    forward, so behind the robot the costmap holds what was seen before), clears the
    obstacle layers farther than ``recovery_keep_m`` (ROS's conservative reset), rotates
    once in place if the footprint is free all round, and replans with the global inflation
-   widened by ``recovery_inflation_step`` per recovery; after ``max_recoveries`` it gives up;
+   widened by ``recovery_inflation_step`` per recovery; after ``max_recoveries`` it gives up
+   (the recovery itself: :mod:`.recovery`; the parameters: :mod:`.navparams`);
 5. DWA picks (v, w); the wheels get the command ramped within the acceleration limits at
    every physics step (no slipping wheel on a velocity step);
 6. at the goal DWA rotates to the goal yaw slowing to ``final_min_rot``; after the robot
@@ -53,113 +54,24 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from .costmap import INSCRIBED, PHOEBE_FOOTPRINT, Costmap, pad_polygon, points_in_polygon
-from .dwa import DWAParams, DWAPlanner, angle_diff
+from .dwa import DWAPlanner, angle_diff
 from .grid import OccupancyGrid, beam_endpoints, ray_cells
-from .localisation import ParticleFilter, wrap
+from .localisation import ParticleFilter, compose, relative, wrap
+from .navparams import NavParams, NavResult
 from .planner import GOAL_TOO_CLOSE, PlanResult, path_length, plan
-from .scanmatch import ScanReference, map_points, match, scan_points
-
-
-@dataclass
-class NavParams:
-    max_vel_x: float = 0.35
-    max_rot: float = 1.0
-    acc_x: float = 1.5  # m/s^2: the robot's command ramp and DWA's dynamic window
-    acc_theta: float = 3.0
-    inflation_radius: float = 0.6
-    cost_scaling: float = 5.0
-    occdist_bias: float = 0.01
-    sim_time: float = 1.7
-    xy_goal_tolerance: float = 0.02
-    yaw_goal_tolerance: float = 0.02
-    planner: str = "dijkstra"
-    controller_hz: float = 10.0
-    lidar_hz: float = 10.0
-    camera_hz: float = 2.0
-    ptu_pan: float = 0.0
-    ptu_tilt: float = -0.5
-    obstacle_range: float = 3.5
-    raytrace_range: float = 3.65
-    cloud_min_z: float = 0.1
-    cloud_max_z: float = 1.2
-    particles: int = 500
-    pf_beams: int = 180  # beams of a scan the particle filter weighs (AMCL max_beams)
-    pf_model: str = "product"
-    refine_radius: float = 1.0
-    timeout_s: float = 90.0
-    blocked_patience_s: float = 2.0
-    max_recoveries: int = 3
-    recovery_keep_m: float = 3.0  # ROS conservative reset distance
-    backup_m: float = 0.25  # back-up recovery: distance reversed (if the rear footprint is free)
-    backup_speed: float = 0.1
-    backup_margin: float = 0.05  # the footprint must stay free this much further back
-    global_inflation_radius: float = 1.0  # the global costmap's inflation (the local one: inflation_radius)
-    global_cost_scaling: float = 3.0
-    recovery_inflation_step: float = 0.15  # every recovery widens the global inflation by this
-    final_min_rot: float = 0.05
-    final_checks: int = 3  # re-align the yaw on a fresh refined pose up to this many times
-    vx_samples: int = 20
-    vth_samples: int = 40
-    solver_iterations: int = 0  # > 0: PyBullet numSolverIterations for the drive (0: keep the client's)
-    contact_check_s: float = 1.0 / 30.0  # contacts are polled this often
-    drive_timestep: float = 0.0  # > 0: physics step while driving farther than fine_radius from the goal
-    fine_radius: float = 0.5  # within this of the goal (and for recoveries, stops) the scenario's step
-    abort_contact_s: float = 1.0
-    start_sigma_xy: float = 0.15
-    start_sigma_yaw: float = 0.1
-    settle_s: float = 0.5
-
-    def dwa(self) -> DWAParams:
-        return DWAParams(max_vel_x=self.max_vel_x, max_rot=self.max_rot, acc_x=self.acc_x,
-                         acc_theta=self.acc_theta, sim_time=self.sim_time, occdist_bias=self.occdist_bias,
-                         xy_goal_tolerance=self.xy_goal_tolerance, yaw_goal_tolerance=self.yaw_goal_tolerance,
-                         controller_frequency=self.controller_hz, final_min_rot=self.final_min_rot,
-                         vx_samples=self.vx_samples, vth_samples=self.vth_samples)
-
-
-@dataclass
-class NavResult:
-    reached: bool
-    stage: str = ""
-    reason: str = ""
-    sim_s: float = 0.0
-    estimate: np.ndarray | None = None  # final pose estimate (map frame)
-    planned_path: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    planned_length_m: float = 0.0
-    driven: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # ground truth, for plots
-    estimates: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    collisions: int = 0
-    collided_with: list[str] = field(default_factory=list)
-    replans: int = 0
-    recoveries: int = 0
-    max_speed: float = 0.0
-    timings: dict[str, float] = field(default_factory=dict)
-    backed_up_m: float = 0.0  # total distance reversed by back-up recoveries
-    events: list[tuple[float, str]] = field(default_factory=list)  # (sim time, what happened)
-
-
-def compose(a, b) -> np.ndarray:
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return np.array([a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], wrap(a[2] + b[2])])
-
-
-def relative(a, b) -> np.ndarray:
-    """a^-1 * b."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    return np.array([c * dx + s * dy, -s * dx + c * dy, wrap(b[2] - a[2])])
+from .recovery import RecoveryMixin
+from .scanmatch import ScanReference, match, scan_points, surface_points
 
 
 def _ramp(cur: float, target: float, step: float) -> float:
     return min(target, cur + step) if target >= cur else max(target, cur - step)
 
 
-class Navigator:
+class Navigator(RecoveryMixin):
     def __init__(self, sim, grid: OccupancyGrid, params: NavParams, rngs: dict, start_guess):
         """``sim``: a SimWorld; ``rngs``: generators for 'lidar', 'camera', 'odometry', 'pf';
         ``start_guess``: the pose the filter is initialised at (the scenario's start pose)."""
@@ -515,104 +427,11 @@ class Navigator:
             return False
         return bool((cm.cost_at(ahead) >= INSCRIBED).any())
 
-    # ------------------------------------------------------------------ recovery
-    def _step_sensing(self, v: float, w: float, goal) -> np.ndarray:
-        """One control period with a fixed command, then sensing and costmap updates."""
-        self._actuate(v, w, 1.0 / self.p.controller_hz)
-        self._cycle += 1
-        e = self._sense(self._cycle, goal)
-        self._update_costmaps(self._cycle, e)
-        self.est_log.append(e)
-        return e
-
-    def free_behind(self, est, cm: Costmap | None = None) -> float:
-        """How far the robot can reverse straight from ``est`` with its (padded) footprint
-        free on the local costmap, up to ``backup_m + backup_margin`` (the LiDAR and the
-        camera look forward: behind the robot the costmap holds what was seen before)."""
-        p = self.p
-        cm = cm if cm is not None else self.local_costmap(est)
-        step = 0.5 * cm.resolution
-        ds = np.arange(0.0, p.backup_m + p.backup_margin + 1e-9, step)
-        c, s = math.cos(est[2]), math.sin(est[2])
-        poses = np.stack([est[0] - ds * c, est[1] - ds * s, np.full_like(ds, est[2])], -1)
-        legal, _ = self.dwa.evaluate(poses, cm)
-        bad = np.flatnonzero(~legal)
-        return float(ds[-1] if len(bad) == 0 else (ds[bad[0] - 1] if bad[0] > 0 else 0.0))
-
-    def _backup(self, goal) -> float:
-        """Back-up recovery: reverse slowly by up to ``backup_m`` while the footprint behind
-        stays ``backup_margin`` clear (re-checked every period). Returns the distance."""
-        p = self.p
-        start = self.last_pose.copy()
-        target = min(p.backup_m, self.free_behind(start) - p.backup_margin)
-        if target < 0.03:
-            self.log("back-up: no room behind")
-            return 0.0
-        travelled = 0.0
-        while travelled < target - 0.005 and self.t <= p.timeout_s and self._contact_t < p.abort_contact_s:
-            est = self.last_pose
-            if self.free_behind(est) - p.backup_margin < min(0.02, target - travelled):
-                break
-            # slow down for the last centimetres (the command ramps at acc_x)
-            v = min(p.backup_speed, max(0.03, 2.0 * (target - travelled)))
-            est = self._step_sensing(-v, 0.0, goal)
-            travelled = float(np.hypot(*(est[:2] - start[:2])))
-        self.stop(0.3)
-        e = self._sense(self._cycle, goal)
-        travelled = float(np.hypot(*(e[:2] - start[:2])))
-        self.backed_up_m += travelled
-        self.log(f"back-up: reversed {travelled:.3f} m (room {target:.3f} m)")
-        return travelled
-
-    def _recover(self, goal) -> bool:
-        """move_base-style recovery: stop, back up (if the rear is free), conservative reset of
-        the obstacle layers beyond ``recovery_keep_m``, then an in-place rotation (one turn,
-        the camera re-sees the surroundings) if the footprint stays free while turning.
-        Returns True if the robot moved (backed up or rotated)."""
-        self.stop(0.3)
-        est = self._sense(self._cycle, goal)
-        backed = self._backup(goal)
-        est = self.last_pose
-        H, W = self.static.shape
-        rr, cc = np.mgrid[0:H, 0:W]
-        res = self.static.resolution
-        x = self.static.origin[0] + (cc + 0.5) * res
-        y = self.static.origin[1] + (rr + 0.5) * res
-        far = np.hypot(x - est[0], y - est[1]) > self.p.recovery_keep_m
-        self.lidar_layer.obstacles &= ~far
-        self.cam_layer &= ~far
-        cm = self.local_costmap(est)
-        poses = np.array([[est[0], est[1], est[2] + a] for a in np.linspace(0, 2 * np.pi, 48)])
-        legal, _ = self.dwa.evaluate(poses, cm)
-        if not legal.all():
-            self.log("rotate recovery: footprint not free")
-            return backed > 0.0
-        turned, last = 0.0, est[2]
-        while turned < 2 * np.pi - 0.1 and self.t <= self.p.timeout_s:
-            e = self._step_sensing(0.0, min(self.p.max_rot, 1.0), None)
-            turned += abs(float(angle_diff(e[2], last)))
-            last = e[2]
-        self.stop(0.3)
-        self._sense(self._cycle, goal)
-        self.log("rotate recovery: one turn")
-        return True
-
     def _result(self, reached, stage, reason, planned: PlanResult, replans=0, recoveries=0) -> NavResult:
         return NavResult(reached, stage, reason, self.t, self.last_pose.copy(), planned.path, planned.length_m,
                          np.array(self.truth).reshape(-1, 3), np.array(self.est_log).reshape(-1, 3),
                          self.collisions, list(self.collided_with), replans, recoveries, self.max_speed,
                          dict(self.timings), self.backed_up_m, list(self.events))
-
-
-def surface_points(grid: OccupancyGrid, occupied_threshold: int = 65) -> np.ndarray:
-    """Centres of the occupied cells next to a known-free cell (4-neighbourhood): the
-    surfaces the LiDAR sees. Matching against the inside of thick walls would let a scan
-    that is one cell too deep fit just as well."""
-    occ = grid.data >= occupied_threshold
-    free = (grid.data >= 0) & ~occ
-    pad = np.pad(free, 1)
-    near_free = pad[:-2, 1:-1] | pad[2:, 1:-1] | pad[1:-1, :-2] | pad[1:-1, 2:]
-    return grid.cell_to_world(np.argwhere(occ & near_free))
 
 
 def driven_length(truth: np.ndarray) -> float:

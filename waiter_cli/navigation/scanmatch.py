@@ -148,3 +148,14 @@ def match_scan_to_map(reference, pose_guess, ranges, angles, range_max: float, l
     sensor = (base[0] + c * lx - s * ly, base[1] + s * lx + c * ly, base[2] + lt)
     res = match(scan_points(sensor, ranges, angles, range_max), reference, **kw)
     return correct_pose(base, res), res
+
+
+def surface_points(grid: OccupancyGrid, occupied_threshold: int = 65) -> np.ndarray:
+    """Centres of the occupied cells next to a known-free cell (4-neighbourhood): the
+    surfaces the LiDAR sees. Matching against the inside of thick walls would let a scan
+    that is one cell too deep fit just as well."""
+    occ = grid.data >= occupied_threshold
+    free = (grid.data >= 0) & ~occ
+    pad = np.pad(free, 1)
+    near_free = pad[:-2, 1:-1] | pad[2:, 1:-1] | pad[1:-1, :-2] | pad[1:-1, 2:]
+    return grid.cell_to_world(np.argwhere(occ & near_free))
