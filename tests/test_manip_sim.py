@@ -4,7 +4,6 @@ failures from a wrong perceived position, a lifted tray within the tilt bound (o
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from waiter_cli.config.resolve import load_scenario
 from waiter_cli.kinematics.phoebe import DOWN_RIGHT, mirror_right_to_left

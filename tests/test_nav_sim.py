@@ -4,7 +4,6 @@ mapping a small room, a short drive, a refused goal, a collision counted."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from waiter_cli.config.scenario import Scenario
 from waiter_cli.config.world import World

@@ -241,8 +241,7 @@ class PickPlace:
         planning scene (the tray ignored for the lift). Raises the furthest failure."""
         seq, sc = self.p.sequence, self.scene
         down_l = mirror_right_to_left(DOWN_RIGHT)
-        worst = Failure("ik", "no IK solution for the right pre-grasp pose")
-        rank = {"ik": 0, "cartesian_path": 1}
+        failures = [(0, Failure("ik", "no IK solution for the right pre-grasp pose"))]  # (how far it got, why)
         seed = None
         for k in range(tries):
             res = self.ar.ik(T_r_pre, seed, self.rng, restarts=self.p.ik_restarts)
@@ -251,30 +250,31 @@ class PickPlace:
                 continue
             q_r = res.q
             if not sc.valid(q_r, down_l):
-                worst = Failure("ik", "no collision-free IK solution for the right pre-grasp pose")
+                failures.append((1, Failure("ik", "no collision-free IK solution for the right pre-grasp pose")))
                 continue
             q_l = K.mirror_joints(q_r)
             if not self.mirrored:
                 rl = self.al.ik(T_l_pre, q_l, self.rng, restarts=self.p.ik_restarts)
                 if not rl.ok:
-                    worst = Failure("ik", "no IK solution for the left pre-grasp pose (mirror invalid)")
+                    failures.append((2, Failure("ik", "no IK solution for the left pre-grasp pose (mirror invalid)")))
                     continue
                 q_l = rl.q
             if not sc.valid(q_r, q_l):
-                worst = Failure("ik", "pre-grasp configuration of the two arms in collision")
+                failures.append((3, Failure("ik", "pre-grasp configuration of the two arms in collision")))
                 continue
             try:
                 ap = self._cartesian(q_r, q_l, seq.approach_m * approach, "approach")
                 lift = self._cartesian(ap[-1, :7], ap[-1, 7:], (0.0, 0.0, seq.lift_m), "lift")
             except Failure as f:
-                worst = f
+                failures.append((4, f))
                 continue
             ok_a, _ = sc.path_valid(ap, "both", 0.02)
             ok_l, _ = sc.path_valid(lift, "both", 0.02, ignore=("tray",))
             if ok_a and ok_l:
                 return q_r, q_l, ap
-            worst = Failure("cartesian_path", f"{'approach' if not ok_a else 'lift'} path collides in the planning scene")
-        raise worst
+            failures.append((5, Failure("cartesian_path",
+                                        f"{'approach' if not ok_a else 'lift'} path collides in the planning scene")))
+        raise max(failures, key=lambda df: df[0])[1]  # the first of the candidates that got furthest
 
     def _final_checks(self, T_before_down) -> None:
         tol = self.p.tolerances
