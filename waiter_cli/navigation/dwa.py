@@ -247,13 +247,12 @@ class DWAPlanner:
         if self._dense is not None and self._dense[0] == key:
             path = self._dense[1]  # the same global path as last cycle
         elif len(path) > 1:
-            raw = key
             seg = np.diff(path, axis=0)
             m = np.maximum(1, np.ceil(np.hypot(*seg.T) / 0.025).astype(int))
             j = np.repeat(np.arange(len(seg)), m)
             f = (np.arange(m.sum()) - np.repeat(np.cumsum(m) - m, m)) / np.repeat(m, m)
             path = np.concatenate([path[j] + seg[j] * f[:, None], path[-1:]])
-            self._dense = (raw, path)
+            self._dense = (key, path)
         i = int(np.argmin(np.hypot(*(path - pose[:2]).T)))
         rest = path[i:]
         out = np.flatnonzero((np.abs(rest - pose[:2]) > 0.5 * self.p.local_window).any(axis=1))

@@ -67,12 +67,7 @@ def frozen_urdf_text(joint_values: dict[str, float], source: Path | None = None)
             M[:3, 3] = axis * q
         else:
             M[:3, :3] = Rotation.from_rotvec(axis * q).as_matrix()
-        T = _origin(joint) @ M
-        o = joint.find("origin")
-        if o is None:
-            o = ET.SubElement(joint, "origin")
-        o.set("xyz", " ".join(repr(float(v)) for v in T[:3, 3]))
-        o.set("rpy", " ".join(repr(float(v)) for v in _rpy(T)))
+        _set_origin(joint, _origin(joint) @ M)
         joint.set("type", "fixed")
         for tag in ("axis", "limit", "mimic", "dynamics", "safety_controller"):
             for el in joint.findall(tag):
