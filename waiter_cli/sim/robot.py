@@ -150,7 +150,7 @@ class Phoebe:
 
         This replaces PyBullet's default velocity motors of all movable joints.
         """
-        movable = [n for n in [n for s in SIDES for n in ARM_JOINTS[s]] + list(PTU_JOINTS)]
+        movable = [n for s in SIDES for n in ARM_JOINTS[s]] + list(PTU_JOINTS)
         names = [n for n in movable if n in self.joints and n not in self._fixed]
         self._position_targets(names, self._positions(names))
         for s in SIDES:
