@@ -87,7 +87,7 @@ def run_campaign_cmd(
     out_console.print(Markdown(get_kind(resolved.campaign.kind).terminal_table(info.rows, resolved.as_dict())))
     out_console.print(f"{summary['pass']} pass, {summary['fail']} fail, {summary['error']} error "
                       f"of {info.total} trials ({info.skipped} resumed)")
-    out_console.print(f"results: {info.out_dir}/ (trials.csv, summary.json, table.md, plots/)")
+    out_console.print(f"results: {info.out_dir}/ (trials.csv, summary.json, table.md, table.tex, plots/)")
 
 
 @run_app.command("trial")
