@@ -97,17 +97,22 @@ def _tex_plain(text: str) -> str:
     return "".join(_TEX_UNICODE.get(ch, ch) for ch in out)
 
 
-def _tex_inline(text: str) -> str:
-    parts = re.split(r"(`[^`]*`|\*\*[^*]+\*\*)", text)
+def _inline(text: str, plain, code: str, bold: str) -> str:
+    """Inline ```code``` and ``**bold**`` spans: ``plain`` escapes the text, ``code`` and
+    ``bold`` are format strings around the escaped span."""
     out = []
-    for part in parts:
+    for part in re.split(r"(`[^`]*`|\*\*[^*]+\*\*)", text):
         if part.startswith("`") and part.endswith("`") and len(part) >= 2:
-            out.append(r"\texttt{" + _tex_plain(part[1:-1]) + "}")
+            out.append(code.format(plain(part[1:-1])))
         elif part.startswith("**") and part.endswith("**") and len(part) >= 4:
-            out.append(r"\textbf{" + _tex_plain(part[2:-2]) + "}")
+            out.append(bold.format(plain(part[2:-2])))
         else:
-            out.append(_tex_plain(part))
+            out.append(plain(part))
     return "".join(out)
+
+
+def _tex_inline(text: str) -> str:
+    return _inline(text, _tex_plain, r"\texttt{{{}}}", r"\textbf{{{}}}")
 
 
 def to_latex(markdown: str) -> str:
@@ -139,16 +144,7 @@ def to_latex(markdown: str) -> str:
 
 # ---- HTML -----------------------------------------------------------------------------
 def _html_inline(text: str) -> str:
-    parts = re.split(r"(`[^`]*`|\*\*[^*]+\*\*)", text)
-    out = []
-    for part in parts:
-        if part.startswith("`") and part.endswith("`") and len(part) >= 2:
-            out.append(f"<code>{html.escape(part[1:-1])}</code>")
-        elif part.startswith("**") and part.endswith("**") and len(part) >= 4:
-            out.append(f"<strong>{html.escape(part[2:-2])}</strong>")
-        else:
-            out.append(html.escape(part))
-    return "".join(out)
+    return _inline(text, html.escape, "<code>{}</code>", "<strong>{}</strong>")
 
 
 _CSS = ("body{font-family:system-ui,sans-serif;max-width:70em;margin:2em auto;padding:0 1em;color:#222}"
