@@ -15,7 +15,7 @@ import numpy as np
 
 
 def trial_split(trials: int) -> None:
-    from waiter_cli.config.resolve import load_campaign
+    from waiter_cli.campaigns.loading import load_campaign
     from waiter_cli.runner.worker import quiet_fds, run_one
 
     res = load_campaign("manipulation")

@@ -12,7 +12,7 @@ import time
 
 from waiter_cli.campaigns.base import TrialContext
 from waiter_cli.campaigns.registry import get_kind
-from waiter_cli.config.resolve import load_campaign
+from waiter_cli.campaigns.loading import load_campaign
 from waiter_cli.runner.worker import quiet_fds
 
 PARTS = ("physics_s", "lidar_s", "camera_s", "localisation_s", "costmap_s", "planning_s", "dwa_s")
@@ -31,7 +31,7 @@ def main() -> None:
     t0 = time.perf_counter()
     import waiter_cli.kinematics.phoebe  # noqa: F401
     import waiter_cli.navigation.navigator  # noqa: F401
-    from waiter_cli.campaigns.navigation import load_nav_map
+    from waiter_cli.campaigns.navigation.maps import load_nav_map
     from waiter_cli.sim.client import open_client
 
     load_nav_map(resolved.params.map, resolved.world)

@@ -12,7 +12,7 @@ import time
 
 from waiter_cli.campaigns.base import TrialContext
 from waiter_cli.campaigns.registry import get_kind
-from waiter_cli.config.resolve import load_campaign
+from waiter_cli.campaigns.loading import load_campaign
 from waiter_cli.runner.worker import quiet_fds
 
 

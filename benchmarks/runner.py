@@ -13,7 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from waiter_cli.config.resolve import load_campaign
+from waiter_cli.campaigns.loading import load_campaign
 from waiter_cli.runner.driver import run_campaign
 
 CAMPAIGN = "name: bench\nkind: selftest\nscenario: {{world: cafe, tray: null}}\ntrials: {n}\nseed: 1\n"

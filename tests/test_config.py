@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from waiter_cli.config.resolve import load_campaign
+from waiter_cli.campaigns.loading import load_campaign
 
 CAMPAIGN = """\
 name: m

@@ -68,7 +68,7 @@ def _pick_with(handle_shift, model="tray1"):
 
     seed_ompl(5)
     scen, world = _scene(model)
-    params = ManipulationParams.model_validate({"configurations": [{"name": "T", "scenario": "cafe", "trials": 1}]})
+    params = ManipulationParams()
     with open_client() as client:
         sim = build_world(client, scen, world, None)
         h = sim.handles_in_base()
@@ -90,7 +90,7 @@ def test_grasp_on_a_tray_2cm_off_the_perceived_position_fails():
 
 def test_campaign_trial_lifts_the_tray_level(tmp_path):
     """One Tray1 trial through the campaign kind (perception -> pick -> place)."""
-    from waiter_cli.config.resolve import load_campaign
+    from waiter_cli.campaigns.loading import load_campaign
     from waiter_cli.runner.worker import quiet_fds, run_one
 
     f = tmp_path / "m.yaml"

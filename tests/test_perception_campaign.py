@@ -10,7 +10,7 @@ import yaml
 from typer.testing import CliRunner
 
 from waiter_cli.cli import app
-from waiter_cli.config.resolve import load_campaign
+from waiter_cli.campaigns.loading import load_campaign
 from waiter_cli.paths import REPO_ROOT
 from waiter_cli.runner.worker import quiet_fds, run_one
 

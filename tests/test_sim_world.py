@@ -83,7 +83,7 @@ def test_handles_in_base_match_the_geometry(cafe):
     x, y, yaw = cafe.robot.base_pose()
     h = cafe.handles_in_base()
     for side, key in (("left", "minus_x"), ("right", "plus_x")):   # robot faces +y, tray x = world x
-        pt = np.asarray(cafe.tray_info["handles"][key])
+        pt = np.asarray(getattr(cafe.tray_model.handles, key))
         w = T_tray[:3, :3] @ pt + T_tray[:3, 3]
         d = w[:2] - (x, y)
         expect = [math.cos(yaw) * d[0] + math.sin(yaw) * d[1], -math.sin(yaw) * d[0] + math.cos(yaw) * d[1],

@@ -51,7 +51,7 @@ def run_campaign_cmd(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
         TimeRemainingColumn
 
-    from waiter_cli.config.resolve import load_campaign
+    from waiter_cli.campaigns.loading import load_campaign
     from waiter_cli.runner.driver import campaign_dir, run_campaign
     from waiter_cli.runner.outputs import write_outputs
 
@@ -103,7 +103,7 @@ def run_trial_cmd(
     import json
     import os
 
-    from waiter_cli.config.resolve import load_campaign
+    from waiter_cli.campaigns.loading import load_campaign
     from waiter_cli.runner.worker import quiet_fds, run_one
 
     resolved = load_campaign(file, seed=seed, profile=profile)
@@ -174,7 +174,7 @@ def report_cmd(folder: Path = typer.Argument(Path("results"), help="folder holdi
 @guarded
 def validate_cmd(files: list[Path] = typer.Argument(..., help="campaign, scenario or world YAML files")):
     """Check YAML files (campaigns, scenarios, worlds) without running anything."""
-    from waiter_cli.config.resolve import validate_any
+    from waiter_cli.campaigns.loading import validate_any
 
     for f in files:
         what = validate_any(f)
@@ -185,7 +185,8 @@ def validate_cmd(files: list[Path] = typer.Argument(..., help="campaign, scenari
 def list_cmd():
     """List the campaigns, scenarios, worlds, trays and robots waiter can find."""
     from waiter_cli.campaigns.registry import kind_names
-    from waiter_cli.config.resolve import ROBOTS, available, tray_catalogue
+    from waiter_cli.config.resolve import ROBOTS, available
+    from waiter_cli.config.trays import tray_catalogue
 
     typer.echo("campaigns: " + ", ".join(available("campaigns")))
     typer.echo("kinds:     " + ", ".join(kind_names()))

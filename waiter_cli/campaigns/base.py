@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel
 
-from waiter_cli.config.resolve import Resolved
+from waiter_cli.config.resolved import Resolved
 
 STATUSES = ("pass", "fail", "error")
 
@@ -74,6 +74,11 @@ class CampaignKind:
         if self.params_model is None:
             raise NotImplementedError
         return self.params_model.model_validate(overrides)
+
+    def input_files(self, params: BaseModel, resolved: Resolved) -> dict[str, Path]:
+        """Files a trial reads besides the YAML and the robot/tray models (label -> path), e.g.
+        the navigation map; their contents enter the fingerprint."""
+        return {}
 
     def run_trial(self, ctx: TrialContext) -> TrialResult:
         raise NotImplementedError

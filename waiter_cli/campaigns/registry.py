@@ -6,11 +6,12 @@ import importlib
 
 from waiter_cli.campaigns.base import CampaignKind
 
-KINDS: dict[str, str] = {
-    "navigation": "waiter_cli.campaigns.navigation", "navigation_scenarios": "waiter_cli.campaigns.navigation_scenarios",
-    "manipulation": "waiter_cli.campaigns.manipulation",
-    "perception": "waiter_cli.campaigns.perception",
-    "selftest": "waiter_cli.campaigns.selftest",
+KINDS: dict[str, str] = {  # kind name -> the module holding its KIND (one line per kind)
+    "manipulation": "waiter_cli.campaigns.manipulation.kind",
+    "navigation": "waiter_cli.campaigns.navigation.kind",
+    "navigation_scenarios": "waiter_cli.campaigns.navigation.scenarios",
+    "perception": "waiter_cli.campaigns.perception.kind",
+    "selftest": "waiter_cli.campaigns.selftest.kind",
 }
 
 

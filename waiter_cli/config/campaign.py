@@ -6,7 +6,7 @@ from typing import Any
 
 from pydantic import Field
 
-from waiter_cli.config.world import Strict
+from waiter_cli.config.base import Strict
 
 
 class Campaign(Strict):

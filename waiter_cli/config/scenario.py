@@ -11,7 +11,8 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from waiter_cli.config.world import Strict, WorldObject
+from waiter_cli.config.base import Strict
+from waiter_cli.config.world import WorldObject
 
 
 class Pose2D(Strict):

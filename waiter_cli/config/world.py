@@ -10,14 +10,12 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
+
+from waiter_cli.config.base import Strict
 
 Vec3 = tuple[float, float, float]
 RGBA = tuple[float, float, float, float]
-
-
-class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
 
 
 class Place(Strict):

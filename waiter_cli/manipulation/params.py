@@ -16,22 +16,13 @@ from __future__ import annotations
 import copy
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
+from waiter_cli.config.base import Strict
 from waiter_cli.manipulation.planner import PLANNERS
 
 
-class _M(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class Configuration(_M):
-    name: str = Field(description="row label, e.g. Tray1")
-    scenario: str | dict[str, Any] = Field(description="scenario name/path or inline mapping")
-    trials: int = Field(ge=1)
-
-
-class PlannerParams(_M):
+class PlannerParams(Strict):
     name: Literal["RRTConnect", "PRMstar", "RRTstar", "BITstar"] = "RRTConnect"
     time_limit: float = Field(3.0, gt=0)
     attempts: int = Field(2, ge=1)
@@ -39,7 +30,7 @@ class PlannerParams(_M):
     resolution: float = Field(0.01, gt=0, lt=1, description="rad between motion checks")
 
 
-class MotionParams(_M):
+class MotionParams(Strict):
     qd_max: float = Field(1.0, gt=0, description="joint speed limit rad/s")
     v_lin: float = Field(0.45, gt=0, description="end-effector linear limit m/s")
     free_speed_scale: float = Field(0.8, gt=0, le=1)
@@ -48,7 +39,7 @@ class MotionParams(_M):
     jump_threshold: float = Field(0.2, gt=0)
 
 
-class SequenceParams(_M):
+class SequenceParams(Strict):
     approach_m: float = 0.054
     lift_m: float = 0.075
     place_m: float = 0.065
@@ -61,7 +52,7 @@ class SequenceParams(_M):
     couple_fingers: bool = Field(True, description="finger2 = -finger1 (the gripper's single servo)")
 
 
-class Tolerances(_M):
+class Tolerances(Strict):
     tilt_deg: float = Field(3.0, gt=0, description="max tray tilt during lift/hold/place (unequal_arms)")
     hit_force_n: float = Field(1.0, gt=0, description="robot-tray contact force during the approach = a hit")
     hit_shift_m: float = Field(0.004, gt=0, description="tray pushed this far during the approach = a hit")
@@ -73,13 +64,9 @@ class Tolerances(_M):
     mirror_rot_deg: float = 2.0
 
 
-class ManipulationParams(_M):
-    configurations: list[Configuration]
-    pipelines: dict[str, dict[str, Any]] = Field(default_factory=dict,
-                                                 description="perception parameters per configuration (filled in)")
-    perception_overrides: dict[str, Any] = Field(default_factory=dict)
-    ptu: dict[str, float] = Field(default_factory=lambda: {"pan": 0.0, "tilt": -0.7})
-    ptu_settle_s: float = 0.6
+class ManipulationParams(Strict):
+    """What the dual-arm pick and place use (the campaign adds its configurations and perception)."""
+
     mirror: Literal["strict", "checked"] = "checked"
     follow_tray_yaw: bool = True
     ik_restarts: int = Field(12, ge=0)
@@ -100,12 +87,6 @@ PROFILES: dict[str, dict[str, Any]] = {
         "tolerances": {"tilt_deg": 5.0},
     },
 }
-
-DEFAULT_CONFIGURATIONS = [
-    {"name": "Tray1", "scenario": "cafe_manipulation", "trials": 30},
-    {"name": "Tray2", "scenario": "cafe_manipulation_tray2", "trials": 30},
-]
-
 
 def profile_dict(profile: str) -> dict[str, Any]:
     if profile not in PROFILES:

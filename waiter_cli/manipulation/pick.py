@@ -131,10 +131,10 @@ class PickPlace:
 
     # ----------------------------------------------------------------- sequence
     def targets(self, handles_right, handles_left):
-        info = self.sim.tray_info
-        style = K.STYLE_FOR_HANDLE[info["handle_style"]]
-        h = np.asarray(info["handles"]["plus_x"], float)
-        g = np.asarray(info["grasp"]["plus_x"], float)
+        info = self.sim.tray_model
+        style = K.STYLE_FOR_HANDLE[info.handle_style]
+        h = np.asarray(info.handles.plus_x, float)
+        g = np.asarray(info.grasp.plus_x, float)
         inward = abs(h[0]) - abs(g[0])
         T_tray, yaw = tray_pose_from_handles(handles_right, handles_left, abs(h[0]), h[2])
         self.m["perceived_yaw_deg"] = round(math.degrees(yaw), 3)
@@ -166,7 +166,7 @@ class PickPlace:
     def _run(self, handles_right, handles_left) -> None:
         p, seq, tol = self.p, self.p.sequence, self.p.tolerances
         T_tray, T_r, T_l, approach = self.targets(handles_right, handles_left)
-        self.scene.set_tray(self.sim.tray_info["urdf"], self.scene.base_to_world(T_tray))
+        self.scene.set_tray(self.sim.tray_model.urdf, self.scene.base_to_world(T_tray))
         T_r_pre = K.offset_pose(T_r, -seq.approach_m * approach)
         T_l_pre = K.offset_pose(T_l, -seq.approach_m * approach)
         # --- IK candidates: right pre-grasp (random restarts), the mirror or the left arm's own
@@ -231,7 +231,7 @@ class PickPlace:
         path = self._cartesian(q_r, q_l, -seq.retreat_m * approach, "retreat")
         q_r, q_l = self._exec(path, "retreat", True)
         T_now = self.sim.tray_pose()
-        self.scene.set_tray(self.sim.tray_info["urdf"], self.scene.base_to_world(T_tray))
+        self.scene.set_tray(self.sim.tray_model.urdf, self.scene.base_to_world(T_tray))
         path = self._plan(q_r, q_l, DOWN_RIGHT, mirror_right_to_left(DOWN_RIGHT), "arms down")
         self._exec(path, "down", False)
         self._final_checks(T_now)

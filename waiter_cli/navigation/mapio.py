@@ -52,16 +52,23 @@ def _num(v: float) -> str:
     return repr(float(v))  # shortest string that parses back to the same float
 
 
+def map_image_path(yaml_path) -> Path:
+    """The image file a map_server YAML names (relative to the YAML's folder)."""
+    yaml_path = Path(yaml_path)
+    meta = _parse_flat_yaml(yaml_path.read_text(), yaml_path)
+    if "image" not in meta:
+        raise ValueError(f"{yaml_path}: missing key 'image'")
+    image = Path(str(meta["image"]))
+    return image if image.is_absolute() else yaml_path.parent / image
+
+
 def load_map(yaml_path) -> OccupancyGrid:
     yaml_path = Path(yaml_path)
     meta = _parse_flat_yaml(yaml_path.read_text(), yaml_path)
     for key in ("image", "resolution", "origin"):
         if key not in meta:
             raise ValueError(f"{yaml_path}: missing key '{key}'")
-    image = Path(str(meta["image"]))
-    if not image.is_absolute():
-        image = yaml_path.parent / image
-    img = read_pgm(image)
+    img = read_pgm(map_image_path(yaml_path))
     negate = int(meta.get("negate", 0))
     occ_t = float(meta.get("occupied_thresh", OCCUPIED_THRESH))
     free_t = float(meta.get("free_thresh", FREE_THRESH))

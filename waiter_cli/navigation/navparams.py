@@ -6,57 +6,65 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pydantic import Field
+
+from waiter_cli.config.base import Strict
+
 from .dwa import DWAParams
 
 
-@dataclass
-class NavParams:
-    max_vel_x: float = 0.35
-    max_rot: float = 1.0
-    acc_x: float = 1.5  # m/s^2: the robot's command ramp and DWA's dynamic window
-    acc_theta: float = 3.0
-    inflation_radius: float = 0.6
-    cost_scaling: float = 5.0
-    occdist_bias: float = 0.01
-    sim_time: float = 1.7
-    xy_goal_tolerance: float = 0.02
-    yaw_goal_tolerance: float = 0.02
-    planner: str = "dijkstra"
-    controller_hz: float = 10.0
-    lidar_hz: float = 10.0
-    camera_hz: float = 2.0
+class NavParams(Strict):
+    """Every parameter of the navigation stack, with the defaults of the ``safe`` profile
+    (the one source: campaigns' ``nav:`` settings and profiles override these)."""
+
+    max_vel_x: float = Field(0.35, gt=0)
+    max_rot: float = Field(1.0, gt=0)
+    acc_x: float = Field(1.5, gt=0)
+    acc_theta: float = Field(3.0, gt=0)
+    inflation_radius: float = Field(0.6, ge=0)
+    cost_scaling: float = Field(5.0, ge=0)
+    occdist_bias: float = Field(0.01, ge=0)
+    sim_time: float = Field(1.7, gt=0)
+    xy_goal_tolerance: float = Field(0.01, gt=0)
+    yaw_goal_tolerance: float = Field(0.015, gt=0)
+    planner: str = Field("dijkstra", pattern="^(dijkstra|astar)$")
+    controller_hz: float = Field(10.0, gt=0)
+    lidar_hz: float = Field(5.0, gt=0)
+    camera_hz: float = Field(1.0, ge=0)
     ptu_pan: float = 0.0
     ptu_tilt: float = -0.5
-    obstacle_range: float = 3.5
-    raytrace_range: float = 3.65
-    cloud_min_z: float = 0.1
-    cloud_max_z: float = 1.2
-    particles: int = 500
-    pf_beams: int = 180  # beams of a scan the particle filter weighs (AMCL max_beams)
-    pf_model: str = "product"
-    refine_radius: float = 1.0
-    timeout_s: float = 90.0
-    blocked_patience_s: float = 2.0
-    max_recoveries: int = 3
-    recovery_keep_m: float = 3.0  # ROS conservative reset distance
-    backup_m: float = 0.25  # back-up recovery: distance reversed (if the rear footprint is free)
-    backup_speed: float = 0.1
-    backup_margin: float = 0.05  # the footprint must stay free this much further back
-    global_inflation_radius: float = 1.0  # the global costmap's inflation (the local one: inflation_radius)
-    global_cost_scaling: float = 3.0
-    recovery_inflation_step: float = 0.15  # every recovery widens the global inflation by this
-    final_min_rot: float = 0.05
-    final_checks: int = 3  # re-align the yaw on a fresh refined pose up to this many times
-    vx_samples: int = 20
-    vth_samples: int = 40
-    solver_iterations: int = 0  # > 0: PyBullet numSolverIterations for the drive (0: keep the client's)
-    contact_check_s: float = 1.0 / 30.0  # contacts are polled this often
-    drive_timestep: float = 0.0  # > 0: physics step while driving farther than fine_radius from the goal
-    fine_radius: float = 0.5  # within this of the goal (and for recoveries, stops) the scenario's step
-    abort_contact_s: float = 1.0
-    start_sigma_xy: float = 0.15
-    start_sigma_yaw: float = 0.1
-    settle_s: float = 0.5
+    particles: int = Field(500, ge=10)
+    pf_beams: int = Field(60, ge=1, description="beams per scan the particle filter weighs (AMCL max_beams)")
+    pf_model: str = Field("product", pattern="^(amcl|product)$")
+    refine_radius: float = Field(1.0, ge=0)
+    timeout_s: float = Field(90.0, gt=0)
+    blocked_patience_s: float = Field(2.0, ge=0)
+    max_recoveries: int = Field(3, ge=0)
+    recovery_keep_m: float = Field(3.0, ge=0)
+    backup_m: float = Field(0.25, ge=0, description="back-up recovery distance (0: off)")
+    backup_speed: float = Field(0.1, gt=0)
+    backup_margin: float = Field(0.05, ge=0)
+    global_inflation_radius: float = Field(1.0, ge=0)
+    global_cost_scaling: float = Field(3.0, ge=0)
+    recovery_inflation_step: float = Field(0.15, ge=0)
+    final_min_rot: float = Field(0.05, gt=0)
+    final_checks: int = Field(3, ge=0)
+    vx_samples: int = Field(10, ge=1)
+    vth_samples: int = Field(20, ge=1)
+    solver_iterations: int = Field(10, ge=0, description="PyBullet solver iterations while driving (0: the client's 50)")
+    contact_check_s: float = Field(1.0 / 30.0, gt=0)
+    drive_timestep: float = Field(1.0 / 30.0, ge=0, description="physics step while driving farther than fine_radius "
+                                  "from the goal (0: the scenario's step throughout)")
+    fine_radius: float = Field(0.05, ge=0, description="within this of the goal (and while stopping, "
+                               "rotating to the goal yaw, recovering) the scenario's physics step")
+    obstacle_range: float = Field(3.5, gt=0, description="obstacles are marked within this range (m)")
+    raytrace_range: float = Field(3.65, gt=0, description="LiDAR beams clear cells up to this range (m)")
+    cloud_min_z: float = Field(0.1, description="depth points above this height are obstacles (m)")
+    cloud_max_z: float = Field(1.2, description="... up to this height (the robot's own)")
+    abort_contact_s: float = Field(1.0, gt=0, description="continuous contact this long aborts the drive")
+    start_sigma_xy: float = Field(0.15, ge=0, description="initial pose uncertainty of the filter (m)")
+    start_sigma_yaw: float = Field(0.1, ge=0, description="... (rad)")
+    settle_s: float = Field(0.5, ge=0, description="time to come to rest when stopping")
 
     def dwa(self) -> DWAParams:
         return DWAParams(max_vel_x=self.max_vel_x, max_rot=self.max_rot, acc_x=self.acc_x,

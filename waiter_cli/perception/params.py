@@ -21,15 +21,13 @@ from __future__ import annotations
 import copy
 from typing import Any, Literal
 
+from pydantic import Field, field_validator, model_validator
+
+from waiter_cli.config.base import Strict
 from waiter_cli.config.loader import deep_merge
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 
-class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class VoxelParams(_Model):
+class VoxelParams(Strict):
     """Voxel-grid down-sampling (centroid of the points in each occupied voxel, grid aligned
     to the frame origin as in PCL's VoxelGrid). ``leaf`` null or 0 = no down-sampling."""
 
@@ -45,7 +43,7 @@ class VoxelParams(_Model):
         return None if v == 0 else float(v)
 
 
-class CropParams(_Model):
+class CropParams(Strict):
     """Pass-through box in base_footprint (m); a point is kept if min <= coord <= max."""
 
     x: tuple[float, float] = (-1.0, 3.5)
@@ -63,7 +61,7 @@ class CropParams(_Model):
         return self
 
 
-class PlaneParams(_Model):
+class PlaneParams(Strict):
     """RANSAC plane (the table top), followed by a least-squares refit on its inliers."""
 
     iterations: int = Field(200, ge=1)
@@ -90,7 +88,7 @@ class PlaneParams(_Model):
         return self.threshold if self.remove_margin is None else self.remove_margin
 
 
-class ClusterParams(_Model):
+class ClusterParams(Strict):
     """Euclidean clustering (connected components at distance <= tolerance)."""
 
     tolerance: float = Field(0.025, gt=0)
@@ -118,7 +116,7 @@ class ClusterParams(_Model):
         return self
 
 
-class HandleParams(_Model):
+class HandleParams(Strict):
     """How the two handle reference points are computed from the tray cluster.
 
     ``outermost`` (thesis): left = the cluster point of largest y, right = smallest y.
@@ -163,14 +161,14 @@ class HandleParams(_Model):
     )
 
 
-class ReadingsParams(_Model):
+class ReadingsParams(Strict):
     """Number of clouds captured and averaged per estimate (the runner's job; see
     :func:`waiter_cli.perception.pipeline.average_readings`)."""
 
     k: int = Field(1, ge=1)
 
 
-class PerceptionParams(_Model):
+class PerceptionParams(Strict):
     crop_before_voxel: bool = Field(
         False, description="crop first (fast: the voxel grid then sees ~10x fewer points); "
         "the thesis's PCL order is voxel then crop")
@@ -286,3 +284,17 @@ def profile_dict(profile: str, overrides: dict | None = None) -> dict[str, Any]:
             f"unknown perception profile {profile!r}; valid profiles: {', '.join(sorted(PROFILES))}"
         )
     return deep_merge(copy.deepcopy(PROFILES[profile]), overrides or {})
+
+
+# Handle-shape parameters per tray handle style (a known object model, not its pose); the
+# default profile applies them, the thesis profile keeps its one fixed pipeline.
+STYLE_OVERRIDES: dict[str, dict[str, Any]] = {"bridge": TRAY2_OVERRIDES}
+
+
+def pipeline_dict(profile: str, handle_style: str | None, overrides: dict | None = None) -> dict[str, Any]:
+    """Profile -> the tray's handle-style overrides (default profile only) -> ``overrides``;
+    not yet validated (a campaign validates it so errors name its ``params`` fields)."""
+    merged = profile_dict(profile)
+    if profile == "default" and handle_style is not None:
+        merged = deep_merge(merged, STYLE_OVERRIDES.get(handle_style, {}))
+    return deep_merge(merged, overrides or {})

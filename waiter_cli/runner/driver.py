@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from waiter_cli.config.resolve import Resolved
+from waiter_cli.config.resolved import Resolved
 from waiter_cli.errors import UserError
 from waiter_cli.runner.store import ResultsStore
 from waiter_cli.runner.worker import error_row, init_worker, run_one

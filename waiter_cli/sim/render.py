@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from waiter_cli.config.scenario import DepthNoise, RangeNoise, Scenario
+from waiter_cli.config.trays import TrayModel
 from waiter_cli.config.world import Box, Cylinder, Table, World
 
 # Phoebe's footprint polygon (base_footprint frame, arms folded), from the thesis's setup
@@ -69,12 +70,12 @@ def _draw_robot(ax, pose, scale_arrow=0.5) -> None:
              length_includes_head=True, color="#d62728", zorder=5)
 
 
-def _draw_tray(ax, T_tray: np.ndarray, info: dict | None) -> None:
+def _draw_tray(ax, T_tray: np.ndarray, info: TrayModel | None) -> None:
     yaw = math.atan2(T_tray[1, 0], T_tray[0, 0])
     x, y = T_tray[0, 3], T_tray[1, 3]
     _rect(ax, x, y, 0.36, 0.25, yaw, facecolor="#e8c15a", edgecolor="#7a5c00", lw=1, zorder=4)
     if info:
-        for key, pt in info["handles"].items():
+        for key, pt in info.handles.items():
             hw = T_tray[:3, :3] @ np.asarray(pt) + T_tray[:3, 3]
             ax.plot([x, hw[0]], [y, hw[1]], color="#7a5c00", lw=2, zorder=4)
             ax.plot(hw[0], hw[1], "o", ms=3, color="#b00000", zorder=6)
@@ -117,7 +118,7 @@ def render_scene(scenario: Scenario, world: World, out_png: Path) -> Path:
     _draw_world(ax, world)
     _draw_robot(ax, pose)
     if T_tray is not None:
-        _draw_tray(ax, T_tray, sim.tray_info)
+        _draw_tray(ax, T_tray, sim.tray_model)
     ax.plot(pts_w[:, 0], pts_w[:, 1], ".", ms=1, color="#2ca02c", zorder=7)
     ax.set_aspect("equal")
     (x0, x1), (y0, y1) = world.interior.x, world.interior.y
@@ -133,7 +134,7 @@ def render_scene(scenario: Scenario, world: World, out_png: Path) -> Path:
     zx.plot(pts_w[:, 0], pts_w[:, 1], ".", ms=1.5, color="#2ca02c", zorder=7, label="LiDAR scan (no noise)")
     _draw_robot(zx, pose, 0.4)
     if T_tray is not None:
-        _draw_tray(zx, T_tray, sim.tray_info)
+        _draw_tray(zx, T_tray, sim.tray_model)
     zx.set_aspect("equal")
     cx, cy = pose[0], pose[1]
     zx.set_xlim(cx - 2.6, cx + 2.6)

@@ -21,10 +21,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as p
 
-from waiter_cli.config.resolve import tray_catalogue
+from waiter_cli.config.trays import TrayModel, tray_catalogue
 from waiter_cli.config.scenario import Jitter, Scenario
 from waiter_cli.config.world import Box, Cylinder, Table, World
-from waiter_cli.paths import robot_models_dir
 from waiter_cli.sim.camera import pose_matrix
 from waiter_cli.sim.lidar import mark_robot
 from waiter_cli.sim.robot import Phoebe
@@ -132,7 +131,7 @@ class SimWorld:
     robot: Phoebe
     robot_start: tuple[float, float, float]   # start pose with jitter (x, y, yaw)
     tray_id: int | None = None
-    tray_info: dict | None = None            # the trays.yaml entry
+    tray_model: TrayModel | None = None      # the tray's catalogue entry
     tray_start: tuple[float, float, float] | None = None   # placed pose with jitter (before settling)
     names: dict[int, str] = field(default_factory=dict)     # body id -> name (robot included)
 
@@ -211,11 +210,11 @@ class SimWorld:
     def handle_points_world(self) -> dict[str, np.ndarray]:
         """The catalogue's handle reference points ({plus_x, minus_x}) at the tray's actual pose."""
         T = self.tray_pose()
-        return {k: T[:3, :3] @ np.asarray(v, dtype=float) + T[:3, 3] for k, v in self.tray_info["handles"].items()}
+        return {k: T[:3, :3] @ np.asarray(v, dtype=float) + T[:3, 3] for k, v in self.tray_model.handles.items()}
 
     def grasp_points_world(self) -> dict[str, np.ndarray]:
         T = self.tray_pose()
-        return {k: T[:3, :3] @ np.asarray(v, dtype=float) + T[:3, 3] for k, v in self.tray_info["grasp"].items()}
+        return {k: T[:3, :3] @ np.asarray(v, dtype=float) + T[:3, 3] for k, v in self.tray_model.grasp.items()}
 
     def _left_right(self, pts: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         T_base = self.base_matrix()
@@ -266,10 +265,10 @@ def build_world(client: int, scenario: Scenario, world: World, rng: np.random.Ge
         tp = scenario.tray.pose
         tray_start = (tp.x + tj[0], tp.y + tj[1], _wrap(tp.yaw + tj[2]))
         z = world.surface_height(scenario.tray.table) + TRAY_DROP
-        tray_id = p.loadURDF(str(robot_models_dir() / info["urdf"]), [tray_start[0], tray_start[1], z],
+        tray_id = p.loadURDF(str(info.urdf_path), [tray_start[0], tray_start[1], z],
                              _yaw_quat(tray_start[2]), physicsClientId=client)
         bodies["tray"] = tray_id
-        sim.tray_id, sim.tray_info, sim.tray_start = tray_id, dict(info), tray_start
+        sim.tray_id, sim.tray_model, sim.tray_start = tray_id, info, tray_start
     sim.names = {bid: name for name, bid in bodies.items()}
     sim.names[robot.body] = "robot"
     if settle and scenario.physics.settle_s > 0:

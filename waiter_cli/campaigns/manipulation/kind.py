@@ -19,21 +19,8 @@ from typing import Any
 import numpy as np
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
-from waiter_cli.config.loader import deep_merge
-from waiter_cli.manipulation.params import DEFAULT_CONFIGURATIONS, PROFILES, ManipulationParams, profile_dict
-
-HANDLE_STYLE_PERCEPTION = "bridge"
-
-
-def configuration_for(params: ManipulationParams, trial: int):
-    """(configuration, index within it) of a campaign trial; trials past the last range wrap."""
-    total = sum(c.trials for c in params.configurations)
-    i = trial % total
-    for c in params.configurations:
-        if i < c.trials:
-            return c, i
-        i -= c.trials
-    raise AssertionError
+from waiter_cli.campaigns.configurations import configuration_for
+from waiter_cli.campaigns.manipulation.params import PROFILES, ManipulationCampaignParams, make_params
 
 
 class Manipulation(CampaignKind):
@@ -42,37 +29,18 @@ class Manipulation(CampaignKind):
     profiles = tuple(PROFILES)
     default_profile = "default"
     fresh_process = True  # OMPL's global RNG is seeded once per process, before any OMPL object
-    params_model = ManipulationParams
+    params_model = ManipulationCampaignParams
 
-    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None) -> ManipulationParams:
-        from waiter_cli.campaigns.perception import HANDLE_STYLE_OVERRIDES
-        from waiter_cli.config.resolve import tray_catalogue
-        from waiter_cli.perception.params import PerceptionParams
-        from waiter_cli.perception.params import profile_dict as perception_profile
-
-        merged = deep_merge(profile_dict(profile), {"configurations": DEFAULT_CONFIGURATIONS})
-        merged = deep_merge(merged, {k: v for k, v in overrides.items() if k != "pipelines"})
-        if "configurations" in overrides:
-            merged["configurations"] = overrides["configurations"]
-        params = ManipulationParams.model_validate(merged)
-        pipelines = {}
-        for c in params.configurations:
-            scen, _ = load(c.scenario)
-            pipe = perception_profile(profile)
-            style = tray_catalogue().get(scen.tray.model, {}).get("handle_style") if scen.tray else None
-            if profile == "default":
-                pipe = deep_merge(pipe, HANDLE_STYLE_OVERRIDES.get(style, {}))
-            pipe = deep_merge(pipe, params.perception_overrides)
-            pipelines[c.name] = PerceptionParams.model_validate(pipe).model_dump(mode="json")
-        return params.model_copy(update={"pipelines": pipelines})
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):
+        return make_params(profile, overrides, load)
 
     # ------------------------------------------------------------------- trial
     def run_trial(self, ctx: TrialContext) -> TrialResult:
         from waiter_cli.manipulation.planner import seed_ompl
 
         seeded = seed_ompl(ctx.stream_seed("planner"))
-        p: ManipulationParams = ctx.params
-        conf, _ = configuration_for(p, ctx.trial)
+        p: ManipulationCampaignParams = ctx.params
+        conf, _ = configuration_for(p.configurations, ctx.trial)
         scen, world = ctx.resolved.scenario_for(conf.scenario)
         t0 = time.perf_counter()
         out = self._trial(ctx, p, conf, scen, world)
@@ -82,7 +50,7 @@ class Manipulation(CampaignKind):
         return out
 
     def _trial(self, ctx, p, conf, scen, world) -> TrialResult:
-        from waiter_cli.campaigns.sensing import look_and_locate
+        from waiter_cli.perception.skill import look_and_locate
         from waiter_cli.manipulation.pick import PickPlace
         from waiter_cli.manipulation.sim_scene import PlanningScene
         from waiter_cli.perception.params import PerceptionParams
@@ -94,7 +62,7 @@ class Manipulation(CampaignKind):
         pipe = PerceptionParams.model_validate(p.pipelines[conf.name])
         with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
             sim = build_world(client, scen, world, ctx.rng("placement"))
-            est = look_and_locate(ctx, sim, scen.sensors.camera, pipe, p.ptu["pan"], p.ptu["tilt"],
+            est = look_and_locate(ctx, sim, scen.sensors.camera, pipe, p.ptu.pan, p.ptu.tilt,
                                   p.ptu_settle_s).estimate
             actual = sim.handles_in_base()
             m["perception_s"] = round(time.perf_counter() - t0, 4)
@@ -129,22 +97,22 @@ class Manipulation(CampaignKind):
 
     # ------------------------------------------------------------------ output
     def tables(self, rows: list[dict], resolved: dict) -> str:
-        from waiter_cli.campaigns.manipulation_report import manipulation_tables
+        from waiter_cli.campaigns.manipulation.report import manipulation_tables
 
         return manipulation_tables(rows, resolved)
 
     def terminal_table(self, rows: list[dict], resolved: dict) -> str:
-        from waiter_cli.campaigns.manipulation_report import table6
+        from waiter_cli.campaigns.manipulation.report import table6
 
         return table6(rows, resolved)
 
     def plots(self, rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
-        from waiter_cli.campaigns.manipulation_report import manipulation_plots
+        from waiter_cli.campaigns.manipulation.report import manipulation_plots
 
         return manipulation_plots(rows, out_dir, artifacts_dir)
 
     def summary(self, rows: list[dict]) -> dict[str, Any]:
-        from waiter_cli.campaigns.manipulation_report import manipulation_summary
+        from waiter_cli.campaigns.manipulation.report import manipulation_summary
 
         return manipulation_summary(rows)
 

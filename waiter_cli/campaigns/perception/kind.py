@@ -14,33 +14,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
-from waiter_cli.config.loader import deep_merge
-from waiter_cli.config.resolve import tray_catalogue
-from waiter_cli.perception.params import PROFILES, TRAY2_OVERRIDES, PerceptionParams, profile_dict
+from waiter_cli.campaigns.perception.params import PROFILES, PerceptionCampaignParams, make_params
 
 AXES = ("x", "y", "z")
 SIDES = ("left", "right")
-GRIPPER_OPENING = 0.035
-HANDLE_WIDTH = 0.012
-HANDLE_STYLE_OVERRIDES = {"bridge": TRAY2_OVERRIDES}  # handle shape parameters per tray handle style
-
-
-class LookAt(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    pan: float = 0.0
-    tilt: float = -0.7
-
-
-class PerceptionCampaignParams(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    pipeline: PerceptionParams
-    ptu: LookAt = LookAt()
-    tolerance_m: float = Field((GRIPPER_OPENING - HANDLE_WIDTH) / 2, gt=0,
-                               description="3D error above which a handle estimate fails (gripper slack)")
-    ptu_settle_s: float = Field(0.6, ge=0, description="simulated time for the PTU to reach its target")
 
 
 def _round(v: float) -> float:
@@ -55,19 +34,10 @@ class Perception(CampaignKind):
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None,
                     load=None) -> PerceptionCampaignParams:
-        """Profile -> the tray model's handle shape (a known object, not its pose) -> the campaign's params."""
-        pipeline = overrides.get("pipeline") or {}
-        if not isinstance(pipeline, dict):
-            raise ValueError("pipeline: expected a mapping of perception parameters")
-        merged = profile_dict(profile)
-        if profile == "default" and scenario is not None and scenario.tray is not None:
-            style = tray_catalogue().get(scenario.tray.model, {}).get("handle_style")
-            merged = deep_merge(merged, HANDLE_STYLE_OVERRIDES.get(style, {}))
-        merged = deep_merge(merged, pipeline)
-        return PerceptionCampaignParams.model_validate({**overrides, "pipeline": merged})
+        return make_params(profile, overrides, scenario)
 
     def run_trial(self, ctx: TrialContext) -> TrialResult:
-        from waiter_cli.campaigns.sensing import look_and_locate
+        from waiter_cli.perception.skill import look_and_locate
         from waiter_cli.sim.client import open_client
         from waiter_cli.sim.world import build_world
 
@@ -124,17 +94,17 @@ class Perception(CampaignKind):
         return TrialResult("pass", m, artifacts=artifacts)
 
     def tables(self, rows: list[dict], resolved: dict) -> str:
-        from waiter_cli.campaigns.perception_report import perception_tables
+        from waiter_cli.campaigns.perception.report import perception_tables
 
         return perception_tables(rows, resolved)
 
     def terminal_table(self, rows: list[dict], resolved: dict) -> str:
-        from waiter_cli.campaigns.perception_report import perception_terminal_table
+        from waiter_cli.campaigns.perception.report import perception_terminal_table
 
         return perception_terminal_table(rows)
 
     def plots(self, rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
-        from waiter_cli.campaigns.perception_report import perception_plots
+        from waiter_cli.campaigns.perception.report import perception_plots
 
         return perception_plots(rows, out_dir, artifacts_dir)
 

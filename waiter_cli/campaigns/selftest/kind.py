@@ -10,13 +10,14 @@ import os
 import signal
 import time
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
+
+from waiter_cli.config.base import Strict
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
 
 
-class SelftestParams(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class SelftestParams(Strict):
     fail_above: float = Field(0.8, description="a trial fails when its draw exceeds this")
     raise_on: list[int] = []
     crash_on: list[int] = []

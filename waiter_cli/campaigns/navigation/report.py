@@ -141,7 +141,7 @@ def table8(rows: list[dict], resolved: dict) -> str:
 def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path, scatter: bool) -> list[Path]:
     plt = pyplot()
 
-    from waiter_cli.campaigns.navigation import load_nav_map
+    from waiter_cli.campaigns.navigation.maps import load_nav_map
     from waiter_cli.config.resolve import load_world
 
     out_dir = Path(out_dir)

@@ -1,0 +1,107 @@
+"""Loading a campaign file: validate it, resolve its scenarios, build the kind's parameters.
+
+This is the one place that needs both the config models and the registered kinds (so it
+lives here, not in ``config/``, which stays a leaf). ``validate_any`` tells campaign,
+scenario, world and map files apart for ``waiter validate``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from waiter_cli.campaigns.registry import get_kind, kind_names
+from waiter_cli.config.campaign import Campaign
+from waiter_cli.config.loader import format_validation_error, read_yaml, validate
+from waiter_cli.config.resolve import find_file, load_scenario, load_world
+from waiter_cli.config.resolved import Resolved, file_digest, scenario_key
+from waiter_cli.config.scenario import Scenario
+from waiter_cli.config.trays import tray_catalogue
+from waiter_cli.config.world import World
+from waiter_cli.errors import UserError
+from waiter_cli.paths import robot_models_dir
+
+
+def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = None,
+                  profile: str | None = None) -> Resolved:
+    path = find_file(ref, "campaigns", "campaign")
+    data, lines = read_yaml(path)
+    campaign = validate(Campaign, data, path, lines)
+    updates = {k: v for k, v in (("trials", trials), ("seed", seed), ("profile", profile)) if v is not None}
+    if "trials" in updates and updates["trials"] < 1:
+        raise UserError(f"--trials: expected an integer >= 1, got {trials}")
+    if "seed" in updates and updates["seed"] < 0:
+        raise UserError(f"--seed: expected an integer >= 0, got {seed}")
+    campaign = campaign.model_copy(update=updates)
+    if campaign.kind not in kind_names():
+        line = lines.get(("kind",))
+        raise UserError(f"{path}:{line}: kind: unknown campaign kind {campaign.kind!r} "
+                        f"(known: {', '.join(kind_names())})")
+    kind = get_kind(campaign.kind)
+    prof = campaign.profile or kind.default_profile
+    if prof not in kind.profiles:
+        where = "--profile" if profile else f"{path}:{lines.get(('profile',), '')}: profile"
+        raise UserError(f"{where}: unknown profile {prof!r} for kind {campaign.kind} "
+                        f"(known: {', '.join(kind.profiles)})")
+    update = {"profile": prof}
+    if profile is not None and profile != (data.get("profile") or kind.default_profile):
+        update["name"] = f"{campaign.name}-{profile}"  # its own results folder
+    campaign = campaign.model_copy(update=update)
+    scenario, world = load_scenario(campaign.scenario, path)
+    loaded: dict[str, tuple[Scenario, World]] = {}
+
+    def load(ref: str | dict) -> tuple[Scenario, World]:
+        """Scenarios a kind needs besides the main one (e.g. one per configuration); resolved
+        relative to the campaign file, recorded in Resolved.scenarios and the fingerprint."""
+        key = scenario_key(ref)
+        if key not in loaded:
+            loaded[key] = load_scenario(ref, path)
+        return loaded[key]
+
+    try:
+        params = kind.make_params(prof, campaign.params, scenario, load)
+    except ValidationError as exc:
+        raise UserError(format_validation_error(exc, path, lines, ("params",))) from None
+    except ValueError as exc:
+        raise UserError(f"{path}: params: {exc}") from None
+    resolved = Resolved(path, campaign, scenario, world, params, loaded)
+    resolved.inputs = input_digests(resolved, kind.input_files(params, resolved))
+    return resolved
+
+
+def input_digests(resolved: Resolved, kind_files: dict[str, Path]) -> dict[str, str]:
+    """Digests of the files a trial reads besides the YAML: the robot model, the URDF of
+    every tray used, and what the kind names (e.g. the navigation map and its image)."""
+    files = {f"robot_models/{s.robot.model}.urdf": robot_models_dir() / f"{s.robot.model}.urdf"
+             for s in resolved.all_scenarios()}
+    cat = tray_catalogue()
+    for s in resolved.all_scenarios():
+        if s.tray is not None:
+            files[f"robot_models/{cat[s.tray.model].urdf}"] = cat[s.tray.model].urdf_path
+    files.update(kind_files)
+    out = {}
+    for label, p in files.items():
+        out[label] = file_digest(p) if Path(p).is_file() else "missing"
+    return out
+
+
+def validate_any(path: Path) -> str:
+    """Validate a campaign, scenario or world file (told apart by their keys); returns which."""
+    data, _ = read_yaml(Path(path))
+    if "kind" in data:
+        load_campaign(str(path))
+        return "campaign"
+    if "image" in data and "resolution" in data:  # a ROS map_server map (from waiter map)
+        from waiter_cli.navigation.mapio import load_map
+
+        try:
+            load_map(Path(path))
+        except (OSError, ValueError, KeyError) as exc:
+            raise UserError(f"{path}: not a readable map_server map: {exc}") from None
+        return "map"
+    if "interior" in data or "table_types" in data or "objects" in data:
+        load_world(str(path))
+        return "world"
+    load_scenario(str(path), Path(path))
+    return "scenario"

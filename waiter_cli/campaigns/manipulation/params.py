@@ -1,0 +1,47 @@
+"""Parameters of the ``manipulation`` kind: the pick/place parameters (a manipulation
+profile), the configurations (Tray1, Tray2) and each configuration's perception pipeline."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import Field
+
+from waiter_cli.campaigns.configurations import Configuration
+from waiter_cli.campaigns.perception.params import LookAt, handle_style
+from waiter_cli.config.loader import deep_merge
+from waiter_cli.manipulation.params import PROFILES, ManipulationParams, profile_dict
+from waiter_cli.perception.params import PerceptionParams, pipeline_dict
+
+DEFAULT_CONFIGURATIONS = [
+    {"name": "Tray1", "scenario": "cafe_manipulation", "trials": 30},
+    {"name": "Tray2", "scenario": "cafe_manipulation_tray2", "trials": 30},
+]
+
+
+class ManipulationCampaignParams(ManipulationParams):
+    configurations: list[Configuration]
+    pipelines: dict[str, dict[str, Any]] = Field(default_factory=dict,
+                                                 description="perception parameters per configuration (filled in)")
+    perception_overrides: dict[str, Any] = Field(default_factory=dict)
+    ptu: LookAt = LookAt()
+    ptu_settle_s: float = 0.6
+
+
+def make_params(profile: str, overrides: dict[str, Any], load) -> ManipulationCampaignParams:
+    """The manipulation profile with the campaign's ``params`` on top; every configuration's
+    scenario resolved with ``load`` and given the perception pipeline for its tray."""
+    merged = deep_merge(profile_dict(profile), {"configurations": DEFAULT_CONFIGURATIONS})
+    merged = deep_merge(merged, {k: v for k, v in overrides.items() if k != "pipelines"})
+    if "configurations" in overrides:
+        merged["configurations"] = overrides["configurations"]
+    params = ManipulationCampaignParams.model_validate(merged)
+    pipelines = {}
+    for c in params.configurations:
+        scen, _ = load(c.scenario)
+        pipe = pipeline_dict(profile, handle_style(scen), params.perception_overrides)
+        pipelines[c.name] = PerceptionParams.model_validate(pipe).model_dump(mode="json")
+    return params.model_copy(update={"pipelines": pipelines})
+
+
+__all__ = ["PROFILES", "ManipulationCampaignParams", "make_params"]

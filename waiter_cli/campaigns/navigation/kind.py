@@ -1,0 +1,144 @@
+"""``navigation`` (thesis Table 7) and ``navigation_scenarios`` (thesis Table 8).
+
+One trial: build the scenario's world (the robot at its start pose + seeded jitter; for
+Table 8 the configuration's scenario, e.g. with an added obstacle that is not in the map),
+load the map made by ``waiter map`` (``scenarios/maps/WORLD.yaml``; built once per process
+with the mapper if missing), and drive to the goal with :class:`Navigator` (sensors only:
+LiDAR, depth camera, wheel odometry). The achieved pose is read from the simulator's
+ground truth after the robot stopped, for scoring only. A contact between the robot and
+anything but the floor is a collision and fails the trial.
+
+Profiles: ``safe`` (0.35 m/s, 1.0 rad/s; camera tilted to see table tops; inflation 0.6 local /
+1.0 global, goal tolerance 0.01 m / 0.015 rad) and ``fast`` (the thesis's tests: 1.85 m/s,
+2.5 rad/s, the thesis's costmap/DWA settings incl. inflation 0.35 for both costmaps, camera
+level as after the thesis's LookUp). Both use the back-up recovery, LiDAR updates at 5 Hz,
+DWA 10 x 20 samples and 10 solver iterations (for speed; the thesis's DWA had 20 x 40).
+Speed (safe profile, measured with benchmarks/navigation.py): physics at 1/30 s while driving
+farther than ``fine_radius`` (5 cm) from the goal, the scenario's 1/120 s for the final
+approach, the rotation to the goal yaw, stops and recoveries (``drive_timestep``; at 1/30 s
+throughout the yaw error grows to ~0.04 rad); the particle filter weighs 60 beams
+(``pf_beams``, AMCL's max_beams; 180 before); the depth camera at 1 Hz (2 Hz before; Table 8
+unchanged: 20/20, no contact). The fast profile keeps 1/120 s, 2 Hz and 180 beams.
+
+Table 8's configuration scenarios are resolved when the campaign loads (``make_params``),
+so they are validated up front, written to campaign.yaml and part of the fingerprint.
+A trial whose estimate reached the goal but whose true pose is more than ``LOST_M`` away
+fails with stage ``localisation``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
+from waiter_cli.campaigns.navigation.params import PROFILES, Goal, NavigationParams, make_params
+from waiter_cli.navigation.navparams import NavParams
+
+
+def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams, map_ref: str, artifacts: bool):
+    """Build the scene, navigate, score against ground truth. Returns (metrics, nav result, sim stats)."""
+    from waiter_cli.campaigns.navigation.maps import load_nav_map
+    from waiter_cli.navigation.navigator import Navigator, driven_length
+    from waiter_cli.sim.client import open_client
+    from waiter_cli.sim.world import build_world
+
+    grid = load_nav_map(map_ref, world)
+    t0 = time.perf_counter()
+    with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
+        sim = build_world(client, scen, world, ctx.rng("placement"))
+        st = scen.robot.start
+        rngs = {k: ctx.rng(k) for k in ("lidar", "camera", "odometry", "pf")}
+        nav = Navigator(sim, grid, settings, rngs, (st.x, st.y, st.yaw))
+        res = nav.go_to((goal.x, goal.y, goal.yaw))
+        ax, ay, ayaw = sim.robot.base_pose()  # ground truth, for scoring only
+        start = sim.robot_start
+    wall = time.perf_counter() - t0
+    yaw_err = abs((ayaw - goal.yaw + math.pi) % (2 * math.pi) - math.pi)
+    m: dict[str, Any] = {
+        "goal_x": goal.x, "goal_y": goal.y, "goal_theta": goal.yaw,
+        "achieved_x": round(ax, 4), "achieved_y": round(ay, 4), "achieved_theta": round(ayaw, 4),
+        "estimated_x": round(float(res.estimate[0]), 4), "estimated_y": round(float(res.estimate[1]), 4),
+        "estimated_theta": round(float(res.estimate[2]), 4),
+        "pos_error_mm": round(1000 * math.hypot(ax - goal.x, ay - goal.y), 1),
+        "yaw_error_rad": round(yaw_err, 4),
+        "loc_error_mm": round(1000 * math.hypot(ax - res.estimate[0], ay - res.estimate[1]), 1),
+        "reached": bool(res.reached), "collisions": int(res.collisions),
+        "collided_with": ",".join(res.collided_with),
+        "nav_time_s": round(res.sim_s, 2), "path_length_m": round(driven_length(res.driven), 3),
+        "planned_length_m": round(res.planned_length_m, 3), "max_speed": round(res.max_speed, 3),
+        "replans": res.replans, "recoveries": res.recoveries, "backed_up_m": round(res.backed_up_m, 3),
+        "start_x": round(start[0], 4), "start_y": round(start[1], 4), "start_yaw": round(start[2], 4),
+        "drive_wall_s": round(wall, 3),  # world building + navigation (nav_time_s / drive_wall_s: the speed-up)
+    }
+    m.update({k: round(v, 4) for k, v in res.timings.items()})
+    arts = {}
+    if artifacts:
+        arts = {"planned": np.asarray(res.planned_path, dtype=np.float32),
+                "driven": np.asarray(res.driven, dtype=np.float32)}
+    return m, res, arts
+
+
+LOST_M = 0.25  # "goal reached" by the estimate but farther than this from the goal in truth
+
+
+def verdict(res, m) -> tuple[str, str, str]:
+    if res.collisions:
+        return "fail", "collision", f"{res.collisions} contact(s) with {m['collided_with']}" + (
+            f"; then {res.stage}: {res.reason}" if not res.reached and res.stage != "collision" else "")
+    if not res.reached:
+        return "fail", res.stage, res.reason
+    if m["pos_error_mm"] > 1000 * LOST_M:
+        return "fail", "localisation", (f"goal reached in the estimate but {m['pos_error_mm'] / 1000:.2f} m from it "
+                                        f"in truth (localisation lost)")
+    return "pass", "", ""
+
+
+class Navigation(CampaignKind):
+    name = "navigation"
+    description = "drive to the same goal repeatedly (thesis Table 7)"
+    profiles = tuple(PROFILES)
+    default_profile = "safe"
+    params_model = NavigationParams
+
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):
+        return make_params(self.params_model, profile, overrides)
+
+    def input_files(self, params, resolved) -> dict[str, Path]:
+        from waiter_cli.campaigns.navigation.maps import map_files
+
+        worlds = {w.name: w for w in [resolved.world] + [w for _, w in resolved.scenarios.values()]}
+        return {k: v for w in worlds.values() for k, v in map_files(params.map, w).items()}
+
+    def run_trial(self, ctx: TrialContext) -> TrialResult:
+        p: NavigationParams = ctx.params
+        m, res, arts = drive_trial(ctx, ctx.resolved.scenario, ctx.resolved.world, p.goal, p.nav, p.map, p.artifacts)
+        status, stage, reason = verdict(res, m)
+        return TrialResult(status, m, stage, reason, arts)
+
+    def tables(self, rows, resolved):
+        from waiter_cli.campaigns.navigation.report import table7
+
+        return table7(rows, resolved)
+
+    def terminal_table(self, rows, resolved):
+        from waiter_cli.campaigns.navigation.report import table7_terminal
+
+        return table7_terminal(rows, resolved)
+
+    def plots(self, rows, out_dir, resolved, artifacts_dir):
+        from waiter_cli.campaigns.navigation.report import nav_plots
+
+        return nav_plots(rows, out_dir, resolved, artifacts_dir, scatter=True)
+
+    def summary(self, rows):
+        from waiter_cli.campaigns.navigation.report import table7_summary
+
+        return table7_summary(rows)
+
+
+KIND = Navigation()

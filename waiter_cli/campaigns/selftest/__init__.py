@@ -1,0 +1,1 @@
+"""The ``selftest`` campaign kind (robot-free runner checks): kind.py."""

@@ -1,0 +1,92 @@
+"""A resolved campaign: everything a trial reads, validated, picklable, fingerprinted.
+
+``waiter_cli.campaigns.loading.load_campaign`` builds it (it needs the campaign kinds);
+this module only holds the data and the fingerprint, so the config layer stays a leaf.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel
+
+from waiter_cli.config.campaign import Campaign
+from waiter_cli.config.scenario import Scenario
+from waiter_cli.config.trays import tray_catalogue
+from waiter_cli.config.world import World
+
+# campaign fields that do not change a trial's row (more trials add rows; they change none)
+NOT_FINGERPRINTED = ("trials", "trial_timeout_s", "keep_artifacts", "description")
+
+
+def file_digest(path: Path) -> str:
+    """sha256 of a file's bytes (first 16 hex digits)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+
+
+def scenario_key(ref: str | dict) -> str:
+    return ref if isinstance(ref, str) else json.dumps(ref, sort_keys=True)
+
+
+@dataclass
+class Resolved:
+    """Everything a trial needs, validated; picklable so workers receive it whole.
+
+    ``inputs`` maps each file a trial reads besides the YAML (robot model, tray URDFs, the
+    navigation map) to the digest of its contents, so editing one refuses a resume."""
+
+    source: Path
+    campaign: Campaign
+    scenario: Scenario
+    world: World
+    params: BaseModel
+    scenarios: dict[str, tuple[Scenario, World]] = field(default_factory=dict)
+    inputs: dict[str, str] = field(default_factory=dict)
+
+    def all_scenarios(self) -> list[Scenario]:
+        return [self.scenario] + [s for s, _ in self.scenarios.values()]
+
+    def trays(self) -> dict[str, dict]:
+        """The catalogue entries of every tray the campaign's scenarios use."""
+        cat = tray_catalogue()
+        names = sorted({s.tray.model for s in self.all_scenarios() if s.tray is not None})
+        return {n: cat[n].model_dump(mode="json") for n in names if n in cat}
+
+    def as_dict(self) -> dict[str, Any]:
+        from waiter_cli import __version__
+
+        d = {
+            "waiter_version": __version__,
+            "campaign": self.campaign.model_dump(mode="json"),
+            "params": self.params.model_dump(mode="json"),
+            "scenario": self.scenario.model_dump(mode="json"),
+            "world": self.world.model_dump(mode="json"),
+        }
+        if self.scenarios:
+            d["scenarios"] = {k: {"scenario": s.model_dump(mode="json"), "world": w.model_dump(mode="json")}
+                              for k, (s, w) in sorted(self.scenarios.items())}
+        d["trays"] = self.trays()
+        d["inputs"] = dict(sorted(self.inputs.items()))
+        return d
+
+    def scenario_for(self, ref: str | dict) -> tuple[Scenario, World]:
+        """A scenario the kind asked for at load time (see load_campaign's ``load``)."""
+        try:
+            return self.scenarios[scenario_key(ref)]
+        except KeyError:
+            raise KeyError(f"scenario {ref!r} was not resolved when the campaign was loaded") from None
+
+    def fingerprint(self) -> str:
+        """Hash of everything that decides the trials' rows: the resolved campaign, its
+        scenarios and worlds, the tray catalogue entries and the contents of the robot model,
+        tray and map files (trials count, timeout and description excluded)."""
+        d = self.as_dict()
+        d.pop("waiter_version")
+        for key in NOT_FINGERPRINTED:
+            d["campaign"].pop(key, None)
+        blob = json.dumps(d, sort_keys=True).encode()
+        return hashlib.sha256(blob).hexdigest()[:16]
