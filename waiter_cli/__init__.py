@@ -1,3 +1,18 @@
-"""waiter: thesis test campaigns of a dual-arm robotic waiter, rebuilt in PyBullet."""
+"""waiter: thesis test campaigns of a dual-arm robotic waiter, rebuilt in PyBullet.
+
+Python API (imported lazily, so ``waiter --help`` stays instant)::
+
+    from waiter_cli import run_campaign, load_results, load_campaign
+"""
 
 __version__ = "0.1.0"
+
+__all__ = ["load_campaign", "load_results", "run_campaign", "__version__"]
+
+
+def __getattr__(name: str):
+    if name in ("load_campaign", "load_results", "run_campaign"):
+        from waiter_cli import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'waiter_cli' has no attribute {name!r}")

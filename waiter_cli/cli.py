@@ -53,7 +53,6 @@ def run_campaign_cmd(
 
     from waiter_cli.campaigns.loading import load_campaign
     from waiter_cli.runner.driver import campaign_dir, run_campaign
-    from waiter_cli.runner.outputs import write_outputs
 
     resolved = load_campaign(file, trials=trials, seed=seed, profile=profile)
     campaign_dir(out, resolved)  # validates --out before any work
@@ -80,7 +79,7 @@ def run_campaign_cmd(
 
     with progress:
         info = run_campaign(resolved, out, workers=workers, fresh=fresh, on_start=on_start, on_row=on_row)
-    summary = write_outputs(info.out_dir, resolved.as_dict(), info.rows, info.total)
+    summary = info.summary
     out_console = Console()
     from waiter_cli.campaigns.registry import get_kind
 

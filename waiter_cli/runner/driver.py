@@ -1,6 +1,8 @@
-"""The campaign driver: schedule pending trials on a crash-tolerant pool, commit each row.
+"""The campaign driver: schedule pending trials on a crash-tolerant pool, commit each row,
+then write the complete results folder (trials.csv, summary.json, tables, plots).
 
-A killed campaign keeps every committed trial; re-running the same command resumes and
+The runner owns the folder: ``run_campaign`` called from Python leaves the same files as
+``waiter run campaign``; the CLI only prints. A killed campaign keeps every committed trial; re-running the same command resumes and
 skips them. A changed campaign (different fingerprint) is refused unless ``fresh``.
 """
 
@@ -11,7 +13,7 @@ import shutil
 from collections.abc import Callable
 from concurrent.futures import TimeoutError as FutureTimeout
 from concurrent.futures import as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -20,9 +22,10 @@ import yaml
 from waiter_cli.config.resolved import Resolved
 from waiter_cli.errors import UserError
 from waiter_cli.runner.store import ResultsStore
+from waiter_cli.runner.outputs import write_outputs
 from waiter_cli.runner.worker import error_row, init_worker, run_one
 
-OUTPUTS = ("trials.db", "trials.db-wal", "trials.db-shm", "trials.csv", "summary.json", "table.md",
+OUTPUTS = ("trials.db", "trials.db-wal", "trials.db-shm", "trials.csv", "summary.json", "table.md", "table.tex",
            "campaign.yaml", "plots", "artifacts", "worker.log")
 
 
@@ -32,6 +35,7 @@ class RunInfo:
     total: int
     skipped: int
     rows: list[dict]
+    summary: dict = field(default_factory=dict)
 
 
 def campaign_dir(out_root: Path, resolved: Resolved) -> Path:
@@ -121,4 +125,5 @@ def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None,
         rows = [r for r in store.rows() if r["trial"] < total]
     finally:
         store.close()
-    return RunInfo(out_dir, total, total - len(pending), rows)
+    summary = write_outputs(out_dir, resolved.as_dict(), rows, total)
+    return RunInfo(out_dir, total, total - len(pending), rows, summary)
