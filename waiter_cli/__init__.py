@@ -5,7 +5,7 @@ Python API (imported lazily, so ``waiter --help`` stays instant)::
     from waiter_cli import run_campaign, load_results, load_campaign
 """
 
-__version__ = "0.1.0"
+from waiter_cli.version import __version__
 
 __all__ = ["load_campaign", "load_results", "run_campaign", "__version__"]
 

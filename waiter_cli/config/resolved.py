@@ -18,6 +18,7 @@ from waiter_cli.config.campaign import Campaign
 from waiter_cli.config.scenario import Scenario
 from waiter_cli.config.trays import tray_catalogue
 from waiter_cli.config.world import World
+from waiter_cli.version import __version__
 
 # campaign fields that do not change a trial's row (more trials add rows; they change none)
 NOT_FINGERPRINTED = ("trials", "trial_timeout_s", "keep_artifacts", "description")
@@ -57,8 +58,6 @@ class Resolved:
         return {n: cat[n].model_dump(mode="json") for n in names if n in cat}
 
     def as_dict(self) -> dict[str, Any]:
-        from waiter_cli import __version__
-
         d = {
             "waiter_version": __version__,
             "campaign": self.campaign.model_dump(mode="json"),
