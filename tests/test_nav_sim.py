@@ -1,5 +1,6 @@
 """The navigation stack on the simulated robot (real wheels in PyBullet, sensors only):
-mapping a small room, a short drive, a refused goal, a collision counted."""
+mapping a small room, a short drive, a refused goal, a collision counted; after every drive
+the client's time step and solver iterations are what they were before."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from waiter_cli.navigation.mapping import MapParams, build_map, truth_grid
 from waiter_cli.navigation.navigator import Navigator, NavParams
 from waiter_cli.navigation.planner import GOAL_TOO_CLOSE
 from waiter_cli.sim.client import open_client
+from waiter_cli.sim.settings import physics_parameters
 from waiter_cli.sim.world import build_world
 
 ROOM = World(name="room", interior={"x": [0.0, 5.0], "y": [0.0, 3.5]},
@@ -40,8 +42,10 @@ def navigate(start, goal, extra=(), **kw):
     with open_client(timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, ROOM, None)
         rngs = {k: np.random.default_rng(i) for i, k in enumerate(("lidar", "camera", "odometry", "pf"))}
+        before = physics_parameters(client)  # 1/120 s, 50 iterations; the drive uses 1/30 s and 10
         nav = Navigator(sim, room_map(), NavParams(timeout_s=30.0, **kw), rngs, start)
         res = nav.go_to(goal)
+        assert physics_parameters(client) == before  # go_to restored the client's settings
         truth = sim.robot.base_pose()
     return res, np.array(truth)
 

@@ -37,6 +37,12 @@ One control cycle (``controller_hz``, 10 Hz):
    settled the pose is refined on a fresh scan and, if the yaw is still off by more than the
    tolerance, it aligns again (up to ``final_checks`` times).
 
+The physics settings are the navigator's only while it drives (``driving``, entered by
+``go_to`` and ``stop``): :class:`waiter_cli.sim.settings.PhysicsSettings` saves the client's
+fixed time step and solver iterations and restores them when ``go_to`` returns or raises; the
+robot's drive limits are restored too (the PTU stays where navigation pointed it). The
+navigator calls PyBullet only through ``waiter_cli.sim``.
+
 Speed: ``solver_iterations`` (10) lowers PyBullet's solver work while driving, contacts are
 polled every ``contact_check_s`` and the wheel motors are only re-commanded when the
 ramped command changes. ``drive_timestep`` (> 0) runs the physics at that coarser step while
@@ -45,52 +51,53 @@ goal yaw, stops and recoveries use the scenario's step. Each LiDAR scan goes int
 obstacle layer once (at the pose it was taken from); the local costmap of an unchanged
 window (same cells, same obstacles) is reused. ``events`` logs what the navigator did (replans, recoveries).
 
-A contact between the robot and anything but the floor is a collision (counted as
-episodes; the trial is failed by the caller; the run is aborted after ``abort_contact_s``
-of continuous contact).
+A contact between the robot and anything but the floor and the ``held`` bodies (e.g. the
+tray in the grippers), or between a held body and anything but the robot (a table, a wall,
+the floor: it fell; reported as ``tray-table_1``), is a collision
+(:func:`waiter_cli.sim.contacts.collisions`; counted as episodes; the verdict is
+:func:`.skill.nav_failure`; the run is aborted after ``abort_contact_s`` of continuous
+contact). The sensing and costmap updates (steps 1-3): :mod:`.sensing`.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 
 import numpy as np
 
-from .costmap import INSCRIBED, PHOEBE_FOOTPRINT, Costmap, pad_polygon, points_in_polygon
+from .costmap import INSCRIBED, PHOEBE_FOOTPRINT, Costmap, pad_polygon
 from .dwa import DWAPlanner, angle_diff
-from .grid import OccupancyGrid, beam_endpoints, ray_cells
-from .localisation import ParticleFilter, compose, relative, wrap
+from .grid import OccupancyGrid
+from .localisation import ParticleFilter
 from .navparams import NavParams, NavResult
 from .planner import GOAL_TOO_CLOSE, PlanResult, path_length, plan
 from .recovery import RecoveryMixin
-from .scanmatch import ScanReference, match, scan_points, surface_points
+from .scanmatch import ScanReference, surface_points
+from .sensing import SensingMixin
 
 
 def _ramp(cur: float, target: float, step: float) -> float:
     return min(target, cur + step) if target >= cur else max(target, cur - step)
 
 
-class Navigator(RecoveryMixin):
-    def __init__(self, sim, grid: OccupancyGrid, params: NavParams, rngs: dict, start_guess):
+class Navigator(SensingMixin, RecoveryMixin):
+    def __init__(self, sim, grid: OccupancyGrid, params: NavParams, rngs: dict, start_guess, held=()):
         """``sim``: a SimWorld; ``rngs``: generators for 'lidar', 'camera', 'odometry', 'pf';
-        ``start_guess``: the pose the filter is initialised at (the scenario's start pose)."""
+        ``start_guess``: the pose the filter is initialised at (the scenario's start pose);
+        ``held``: bodies the robot carries (names in ``sim.bodies`` or body ids, e.g. ("tray",)):
+        their contacts with the robot are not collisions, theirs with anything else are.
+        Changes nothing in the simulation (see ``driving``)."""
         from waiter_cli.kinematics.phoebe import shared_kinematics
-        from waiter_cli.sim.contacts import robot_contacts
+        from waiter_cli.sim.contacts import held_bodies
         from waiter_cli.sim.odometry import WheelOdometry
-        from waiter_cli.sim.robot import WHEEL_RADIUS, WHEEL_SEPARATION, DriveLimits
+        from waiter_cli.sim.robot import WHEEL_RADIUS, WHEEL_SEPARATION
 
-        self._contacts = robot_contacts
         self.sim, self.grid, self.p, self.rngs = sim, grid, params, rngs
+        self.held = held_bodies(held, sim.bodies)  # {name: body id}
         robot = sim.robot
-        robot.limits = DriveLimits(v_max=max(0.8, params.max_vel_x), v_min=-0.8,
-                                   w_max=max(robot.limits.w_max, params.max_rot), wheel_force=robot.limits.wheel_force)
-        robot.set_ptu(params.ptu_pan, params.ptu_tilt)
-        if params.solver_iterations > 0:
-            import pybullet as pb
-
-            pb.setPhysicsEngineParameter(numSolverIterations=int(params.solver_iterations),
-                                         physicsClientId=sim.client)
+        self._physics = None  # the PhysicsSettings while driving
         self.kin = shared_kinematics()
         self.lidar = sim.make_lidar()
         self.cam = sim.make_camera() if params.camera_hz > 0 else None
@@ -134,112 +141,6 @@ class Navigator(RecoveryMixin):
     def log(self, what: str) -> None:
         self.events.append((round(self.t, 2), what))
 
-    # ------------------------------------------------------------------ sensing
-    def pose(self) -> np.ndarray:
-        return compose(self.anchor[0], relative(self.anchor[1], np.asarray(self.odom.pose)))
-
-    def _sense(self, cycle: int, goal, force_scan: bool = False) -> np.ndarray:
-        p = self.p
-        self._cycle = max(self._cycle, cycle)
-        self.odom.update(*self.sim.robot.wheel_angles())
-        every = max(1, int(round(p.controller_hz / p.lidar_hz)))
-        new_scan = force_scan or cycle % every == 0
-        self._new_scan = self._new_scan or new_scan
-        if new_scan:
-            t0 = time.perf_counter()
-            self.scan = self.lidar.scan(self.sim.lidar_pose(), self.rngs["lidar"])
-            self.timings["lidar_s"] += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        odom = np.asarray(self.odom.pose)
-        if new_scan and self.pf.step(odom, self.scan, self.lidar.angles, self.range_max):
-            self.anchor = (self.pf.estimate().mean.copy(), odom.copy())
-        est = self.pose()
-        if new_scan and goal is not None and np.hypot(*(est[:2] - goal[:2])) < p.refine_radius:
-            est = self._refine(est, odom)
-        self.timings["localisation_s"] += time.perf_counter() - t0
-        self.last_pose = est
-        return est
-
-    def _refine(self, est, odom) -> np.ndarray:
-        c, s = math.cos(est[2]), math.sin(est[2])
-        lx, ly, lt = self.laser
-        sensor = (est[0] + c * lx - s * ly, est[1] + s * lx + c * ly, est[2] + lt)
-        pts = scan_points(sensor, self.scan, self.lidar.angles, min(self.range_max, 8.0))
-        # every other return: half the cost, the same pose to ~1 mm (Table 7 unchanged)
-        res = match(pts[::2], self.ref, max_corr_dist=0.15, max_correction=(0.12, 0.08), max_iter=15)
-        if not res.ok:
-            return est
-        cr, sr = math.cos(res.dyaw), math.sin(res.dyaw)
-        new = np.array([cr * est[0] - sr * est[1] + res.dx, sr * est[0] + cr * est[1] + res.dy,
-                        wrap(est[2] + res.dyaw)])
-        self.anchor = (new.copy(), odom.copy())
-        return new
-
-    def _update_costmaps(self, cycle: int, est) -> None:
-        p = self.p
-        t0 = time.perf_counter()
-        if self.scan is not None and self._new_scan:  # each scan once, at the pose it was taken from
-            self._new_scan = False
-            c, s = math.cos(est[2]), math.sin(est[2])
-            lx, ly, lt = self.laser
-            sensor = (est[0] + c * lx - s * ly, est[1] + s * lx + c * ly, est[2] + lt)
-            self._lidar_update(sensor)
-        self.timings["costmap_s"] += time.perf_counter() - t0
-        every = max(1, int(round(p.controller_hz / p.camera_hz))) if self.cam else 0
-        if self.cam and cycle % every == 0:
-            t0 = time.perf_counter()
-            frame = self.cam.capture(self.sim.camera_pose(), self.rngs["camera"])
-            pan, tilt = self.sim.robot.ptu_angles()
-            T = self.kin.camera_pose(pan, tilt)
-            pts = frame.points @ T[:3, :3].T + T[:3, 3]  # base_footprint frame
-            keep = (pts[:, 2] >= p.cloud_min_z) & (pts[:, 2] <= p.cloud_max_z)
-            keep &= np.hypot(pts[:, 0], pts[:, 1]) <= p.obstacle_range
-            pts = pts[keep]
-            pts = pts[~points_in_polygon(pts[:, :2], self.self_filter)]  # self filter (robot model)
-            c, s = math.cos(est[2]), math.sin(est[2])
-            wx, wy = est[0] + c * pts[:, 0] - s * pts[:, 1], est[1] + s * pts[:, 0] + c * pts[:, 1]
-            rc = self.static.world_to_cell(np.stack([wx, wy], -1))
-            ok = self.static._inb(rc)
-            self.cam_layer[rc[ok, 0], rc[ok, 1]] = True
-            self.timings["camera_s"] += time.perf_counter() - t0
-
-    def _lidar_update(self, sensor) -> None:
-        """The LiDAR obstacle layer (ROS obstacle layer): clear the cells along every beam
-        up to ``raytrace_range`` (the end cell kept), mark returns within ``obstacle_range``."""
-        p, lay = self.p, self.lidar_layer
-        r = np.asarray(self.scan, dtype=float)
-        a = self.lidar.angles
-        hit = np.isfinite(r) & (r < self.range_max)
-        lengths = np.minimum(np.where(hit, r, self.range_max), p.raytrace_range)
-        flat = lay.obstacles.reshape(-1)
-        flat[ray_cells(lay.shape, (*lay.origin, 0.0), lay.resolution, sensor, a, lengths, lay.resolution)] = False
-        mark = hit & (r <= p.obstacle_range)
-        lay.mark_points(beam_endpoints(sensor, r[mark], a[mark]))
-
-    def obstacles(self) -> np.ndarray:
-        return self.lidar_layer.obstacles | self.cam_layer
-
-    def local_costmap(self, est) -> Costmap:
-        t0 = time.perf_counter()
-        res = self.static.resolution
-        n = int(round(self.dwa.p.local_window / res))
-        c0 = self.static.world_to_cell(est[:2])
-        H, W = self.static.shape
-        r0, q0 = int(np.clip(c0[0] - n // 2, 0, max(0, H - n))), int(np.clip(c0[1] - n // 2, 0, max(0, W - n)))
-        sl = (slice(r0, r0 + n), slice(q0, q0 + n))
-        obst = self.lidar_layer.obstacles[sl] | self.cam_layer[sl]
-        c = self._local_cache
-        if c is not None and c[0] == (r0, q0) and np.array_equal(c[1], obst):
-            cm = c[2]  # same window, same obstacles: the same inflated costmap (read-only use)
-        else:
-            origin = (self.static.origin[0] + q0 * res, self.static.origin[1] + r0 * res)
-            cm = Costmap(self.static.static[sl], res, origin, obstacles=obst,
-                         inscribed_radius=self.static.inscribed_radius, inflation_radius=self.p.inflation_radius,
-                         cost_scaling=self.p.cost_scaling)
-            self._local_cache = ((r0, q0), obst, cm)
-        self.timings["costmap_s"] += time.perf_counter() - t0
-        return cm
-
     def global_plan(self, start_xy, goal_xy, escalation: int = 0) -> PlanResult:
         """Dijkstra/A* on the global costmap: the static map plus every obstacle seen by the
         LiDAR or the depth camera (added boxes, table tops), inflated by
@@ -262,12 +163,33 @@ class Navigator(RecoveryMixin):
         return r
 
     # ------------------------------------------------------------------ acting
-    def _set_timestep(self, dt: float) -> None:
-        if dt != self._dt:
-            import pybullet as pb
+    @contextlib.contextmanager
+    def driving(self):
+        """The navigator's settings while inside: ``solver_iterations``, the drive limits, the
+        PTU pose; the time step per ``_timestep_for``. On exit (also on an exception) the
+        client's time step and solver iterations and the robot's drive limits are restored
+        (the PTU is not). Re-entrant (``stop`` inside ``go_to``)."""
+        if self._physics is not None:
+            yield
+            return
+        from waiter_cli.sim.robot import DriveLimits
+        from waiter_cli.sim.settings import PhysicsSettings
 
-            pb.setPhysicsEngineParameter(fixedTimeStep=float(dt), physicsClientId=self.sim.client)
-            self._dt = dt
+        p, robot = self.p, self.sim.robot
+        limits = robot.limits
+        with PhysicsSettings(self.sim.client, p.solver_iterations or None) as self._physics:
+            try:
+                robot.limits = DriveLimits(v_max=max(0.8, p.max_vel_x), v_min=-0.8,
+                                           w_max=max(limits.w_max, p.max_rot), wheel_force=limits.wheel_force)
+                robot.set_ptu(p.ptu_pan, p.ptu_tilt)
+                self._dt = self._physics.time_step
+                yield
+            finally:
+                robot.limits, self._physics = limits, None
+
+    def _set_timestep(self, dt: float) -> None:
+        self._physics.set_time_step(dt)
+        self._dt = self._physics.time_step
 
     def _timestep_for(self, coarse: bool) -> float:
         """``drive_timestep`` while driving farther than ``fine_radius`` from the goal, else the
@@ -309,13 +231,15 @@ class Navigator(RecoveryMixin):
         return self._contact_t < self.p.abort_contact_s
 
     def _check_contacts(self, dt: float) -> None:
-        cs = self._contacts(self.sim.client, self.sim.robot, self.sim.bodies, ignore=("floor",))
+        from waiter_cli.sim.contacts import collisions
+
+        cs = collisions(self.sim.client, self.sim.robot, self.sim.bodies, self.held)
         if cs:
             if not self._in_contact:
                 self.collisions += 1
                 for c in cs:
-                    if c.other not in self.collided_with:
-                        self.collided_with.append(c.other)
+                    if c.label not in self.collided_with:
+                        self.collided_with.append(c.label)
             self._contact_t += dt
         else:
             self._contact_t = 0.0
@@ -325,12 +249,19 @@ class Navigator(RecoveryMixin):
         """Ramp down to rest and let the robot settle (braked)."""
         seconds = self.p.settle_s if seconds is None else seconds
         period = 1.0 / self.p.controller_hz
-        for _ in range(max(1, int(round(seconds / period)))):
-            self._actuate(0.0, 0.0, period)
+        with self.driving():
+            for _ in range(max(1, int(round(seconds / period)))):
+                self._actuate(0.0, 0.0, period)
         self.odom.update(*self.sim.robot.wheel_angles())
 
     # ------------------------------------------------------------------ main loop
     def go_to(self, goal) -> NavResult:
+        """Drive to ``goal`` (x, y, yaw; map frame) inside ``driving``; the result says whether
+        it was reached (``stage``/``reason`` if not)."""
+        with self.driving():
+            return self._go_to(goal)
+
+    def _go_to(self, goal) -> NavResult:
         p = self.p
         goal = np.asarray(goal, dtype=float)
         self._goal_xy = (float(goal[0]), float(goal[1]))

@@ -87,11 +87,12 @@ LOST_M = 0.25  # "goal reached" by the estimate but farther than this from the g
 
 
 def verdict(res, m) -> tuple[str, str, str]:
-    if res.collisions:
-        return "fail", "collision", f"{res.collisions} contact(s) with {m['collided_with']}" + (
-            f"; then {res.stage}: {res.reason}" if not res.reached and res.stage != "collision" else "")
-    if not res.reached:
-        return "fail", res.stage, res.reason
+    """The drive's verdict (``navigation.skill.nav_failure``), then the truth check."""
+    from waiter_cli.navigation.skill import nav_failure
+
+    failure = nav_failure(res)
+    if failure is not None:
+        return "fail", failure.stage, failure.reason
     if m["pos_error_mm"] > 1000 * LOST_M:
         return "fail", "localisation", (f"goal reached in the estimate but {m['pos_error_mm'] / 1000:.2f} m from it "
                                         f"in truth (localisation lost)")
