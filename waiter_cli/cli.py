@@ -47,7 +47,6 @@ def run_campaign_cmd(
 ):
     """Run every trial of a campaign (resuming a previous run), then write its table and plots."""
     from rich.console import Console
-    from rich.markdown import Markdown
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
         TimeRemainingColumn
 
@@ -82,11 +81,14 @@ def run_campaign_cmd(
     summary = info.summary
     out_console = Console()
     from waiter_cli.campaigns.registry import get_kind
+    from waiter_cli.report.render import to_terminal
 
-    out_console.print(Markdown(get_kind(resolved.campaign.kind).terminal_table(info.rows, resolved.as_dict())))
+    for block in to_terminal(get_kind(resolved.campaign.kind).terminal_table(info.rows, resolved.as_dict())):
+        out_console.print(block, end="\n\n")
     out_console.print(f"{summary['pass']} pass, {summary['fail']} fail, {summary['error']} error "
                       f"of {info.total} trials ({info.skipped} resumed)")
-    out_console.print(f"results: {info.out_dir}/ (trials.csv, summary.json, table.md, table.tex, plots/)")
+    out_console.print(f"results: {info.out_dir}/ (trials.csv, summary.json, table.md, table.tex, tables.json, "
+                      "plots/)")
 
 
 @run_app.command("trial")

@@ -15,6 +15,7 @@ import numpy as np
 from pydantic import BaseModel
 
 from waiter_cli.config.resolved import Resolved
+from waiter_cli.report.table import Block, Bullets, Paragraph, Table
 
 STATUSES = ("pass", "fail", "error")
 
@@ -83,12 +84,12 @@ class CampaignKind:
     def run_trial(self, ctx: TrialContext) -> TrialResult:
         raise NotImplementedError
 
-    def tables(self, rows: list[dict], resolved: dict) -> str:
-        """The thesis-style table(s) as Markdown."""
+    def tables(self, rows: list[dict], resolved: dict) -> list[Block]:
+        """The thesis-style table(s): the document of table.md, table.tex and tables.json."""
         return generic_table(rows)
 
-    def terminal_table(self, rows: list[dict], resolved: dict) -> str:
-        """What the CLI prints at the end (Markdown, one screen); the full table by default."""
+    def terminal_table(self, rows: list[dict], resolved: dict) -> list[Block]:
+        """What the CLI prints at the end (one screen); the full document by default."""
         return self.tables(rows, resolved)
 
     def plots(self, rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
@@ -98,9 +99,16 @@ class CampaignKind:
         return {}
 
 
-def generic_table(rows: list[dict]) -> str:
-    n = len(rows)
-    counts = {s: sum(r["status"] == s for r in rows) for s in STATUSES}
-    lines = ["| trials | pass | fail | error |", "|---:|---:|---:|---:|",
-             f"| {n} | {counts['pass']} | {counts['fail']} | {counts['error']} |"]
-    return "\n".join(lines) + "\n"
+def generic_table(rows: list[dict]) -> list[Block]:
+    """Trials and their pass / fail / error counts."""
+    counts = [sum(r["status"] == s for r in rows) for s in STATUSES]
+    return [Table(["trials", *STATUSES], [[len(rows), *counts]])]
+
+
+def failed_trials(rows: list[dict]) -> list[Block]:
+    """A "Failed trials:" paragraph and a bullet per trial that did not pass (nothing if all passed)."""
+    fails = [r for r in rows if r["status"] != "pass"]
+    if not fails:
+        return []
+    return [Paragraph("Failed trials:"),
+            Bullets([f"trial {r['trial']}: {r['failure_stage']}: {r['failure_reason']}" for r in fails])]

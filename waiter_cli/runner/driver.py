@@ -26,7 +26,7 @@ from waiter_cli.runner.outputs import write_outputs
 from waiter_cli.runner.worker import error_row, init_worker, run_one
 
 OUTPUTS = ("trials.db", "trials.db-wal", "trials.db-shm", "trials.csv", "summary.json", "table.md", "table.tex",
-           "campaign.yaml", "plots", "artifacts", "worker.log")
+           "tables.json", "campaign.yaml", "plots", "artifacts", "worker.log")
 
 
 @dataclass

@@ -1,4 +1,4 @@
-"""trials.csv, summary.json, table.md (and the same as table.tex) and plots/, (re)written from the rows at the end."""
+"""trials.csv, summary.json, table.md / table.tex / tables.json and plots/, (re)written from the rows at the end."""
 
 from __future__ import annotations
 
@@ -57,6 +57,18 @@ def summarise(rows: list[dict], total: int, kind_summary: dict) -> dict:
             "failures": reasons, "metrics": metrics, **({"kind": kind_summary} if kind_summary else {})}
 
 
+def write_tables(out_dir: Path, resolved_dict: dict, blocks: list) -> None:
+    """The kind's document under a title heading as table.md, table.tex and tables.json."""
+    from waiter_cli.report.render import to_latex, to_markdown
+    from waiter_cli.report.table import Heading, to_dict
+
+    c = resolved_dict["campaign"]
+    doc = [Heading(f"{c['name']} ({c['kind']}, profile {c['profile']})", 1), *blocks]
+    (out_dir / "table.md").write_text(to_markdown(doc))
+    (out_dir / "table.tex").write_text(to_latex(doc))
+    (out_dir / "tables.json").write_text(json.dumps(to_dict(doc), indent=2, allow_nan=False) + "\n")
+
+
 def write_outputs(out_dir: Path, resolved_dict: dict, rows: list[dict], total: int) -> dict:
     from waiter_cli.campaigns.registry import get_kind
 
@@ -65,13 +77,7 @@ def write_outputs(out_dir: Path, resolved_dict: dict, rows: list[dict], total: i
     write_csv(out_dir / "trials.csv", rows)
     summary = summarise(rows, total, kind.summary(rows) if rows else {})
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
-    title = f"# {resolved_dict['campaign']['name']} ({resolved_dict['campaign']['kind']}, " \
-            f"profile {resolved_dict['campaign']['profile']})\n\n"
-    table = title + kind.tables(rows, resolved_dict)
-    (out_dir / "table.md").write_text(table)
-    from waiter_cli.report.render import to_latex
-
-    (out_dir / "table.tex").write_text(to_latex(table))
+    write_tables(out_dir, resolved_dict, kind.tables(rows, resolved_dict))
     plots_dir = out_dir / "plots"
     plots_dir.mkdir(exist_ok=True)
     if rows:

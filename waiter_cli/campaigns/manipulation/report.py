@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from waiter_cli.report.figures import pyplot, save_figure
+from waiter_cli.report.table import Block, Heading, Table, cell_text, num
 
 THESIS = {"Tray1": (30, 24), "Tray2": (30, 17)}
 
@@ -19,31 +20,36 @@ def _by_config(rows):
     return out
 
 
-def _num(r, k):
-    try:
-        v = float(r.get(k))
-    except (TypeError, ValueError):
-        return np.nan
-    return v
+def _num(r, k) -> float:
+    v = num(r.get(k))
+    return np.nan if v is None else v
 
 
-def table6(rows: list[dict], resolved: dict) -> str:
-    lines = ["| configuration | tests | pass | fail | thesis pass | failure stage: reason | count |",
-             "|:---|---:|---:|---:|---:|:---|---:|"]
+def _stat(values, fn) -> float | None:
+    """``fn`` of the finite values, None if there are none."""
+    a = np.array([v for v in values if np.isfinite(v)], dtype=float)
+    return float(fn(a)) if len(a) else None
+
+
+def _median_max(values) -> str:
+    return f"{cell_text(_stat(values, np.median), 3)} / {cell_text(_stat(values, np.max), 3)}"
+
+
+def table6(rows: list[dict], resolved: dict) -> Table:
+    """Trials, passes and failures per configuration, the failures grouped by stage and reason."""
+    body: list[list] = []
     for conf, rs in _by_config(rows).items():
         n, npass = len(rs), sum(r["status"] == "pass" for r in rs)
         th = THESIS.get(conf)
-        th_s = f"{th[1]}/{th[0]}" if th else "—"
+        head = [conf, n, npass, n - npass, f"{th[1]}/{th[0]}" if th else None]
         fails = Counter((r.get("failure_stage") or r["status"], _generic(r.get("failure_reason", "")))
                         for r in rs if r["status"] != "pass")
-        first = True
         if not fails:
-            lines.append(f"| {conf} | {n} | {npass} | {n - npass} | {th_s} | — | 0 |")
-        for (stage, reason), c in fails.most_common():
-            head = f"| {conf} | {n} | {npass} | {n - npass} | {th_s} |" if first else "| | | | | |"
-            lines.append(f"{head} {stage}: {reason} | {c} |")
-            first = False
-    return "\n".join(lines) + "\n"
+            body.append(head + [None, 0])
+        for i, ((stage, reason), c) in enumerate(fails.most_common()):
+            body.append((head if i == 0 else [""] * len(head)) + [f"{stage}: {reason}", c])
+    return Table(["configuration", "tests", "pass", "fail", "thesis pass", "failure stage: reason", "count"], body,
+                 align=["l", "r", "r", "r", "r", "l", "r"])
 
 
 def _generic(reason: str) -> str:
@@ -59,35 +65,34 @@ def _generic(reason: str) -> str:
     return " ".join(s.replace(" :", ":").split())
 
 
-def manipulation_tables(rows: list[dict], resolved: dict) -> str:
+def manipulation_tables(rows: list[dict], resolved: dict) -> list[Block]:
+    """Table 6 (ours, then the thesis's), statistics per configuration and every trial."""
     from waiter_cli.thesis import table
 
-    out = ["## Table 6 (simulated)", "", table6(rows, resolved), "", "Thesis Table 6:", "",
-           "| configuration | tests | pass | fail | count | failure stage/reason |", "|:---|---:|---:|---:|---:|:---|"]
-    for r in table("table6_manipulation"):
-        out.append(f"| {r['configuration']} | {r['tests']} | {r['pass']} | {r['fail']} | {r['failure_count']} | "
-                   f"{r['failure_stage_reason']} |")
-    out += ["", "## Statistics per configuration", "",
-            "| configuration | max tilt (pass) deg: median / max | lift height mm (median) | plan s (median) | "
-            "path length rad (median) | trial wall s (median / max) |", "|:---|---:|---:|---:|---:|---:|"]
+    thesis = [[r["configuration"], int(r["tests"]), int(r["pass"]), int(r["fail"]), int(r["failure_count"]),
+               r["failure_stage_reason"]] for r in table("table6_manipulation")]
+    stats = []
     for conf, rs in _by_config(rows).items():
-        ok = [r for r in rs if r["status"] == "pass"]
-        tilt = np.array([_num(r, "max_tilt_deg") for r in ok])
-        lift = np.array([_num(r, "lift_height_m") for r in rs])
-        lift = lift[np.isfinite(lift)]
-        f = lambda a, fn: f"{fn(a):.3f}" if len(a) else "—"
-        out.append(f"| {conf} | {f(tilt, np.median)} / {f(tilt, np.max)} | "
-                   f"{f(1000 * lift, np.median)} | {f(np.array([_num(r, 'plan_s') for r in rs]), np.median)} | "
-                   f"{f(np.array([_num(r, 'plan_length_rad') for r in rs]), np.median)} | "
-                   f"{f(np.array([_num(r, 'wall_s') for r in rs]), np.median)} / "
-                   f"{f(np.array([_num(r, 'wall_s') for r in rs]), np.max)} |")
-    out += ["", "## Trials", "", "| trial | configuration | status | failure stage | failure reason | max tilt deg | "
-            "lift mm | plan s | path rad |", "|---:|:---|:---|:---|:---|---:|---:|---:|---:|"]
-    for r in rows:
-        out.append(f"| {r['trial']} | {r.get('configuration')} | {r['status']} | {r.get('failure_stage', '')} | "
-                   f"{r.get('failure_reason', '')} | {_num(r, 'max_tilt_deg'):.2f} | "
-                   f"{1000 * _num(r, 'lift_height_m'):.1f} | {_num(r, 'plan_s'):.3f} | {_num(r, 'plan_length_rad'):.2f} |")
-    return "\n".join(out) + "\n"
+        tilt = [_num(r, "max_tilt_deg") for r in rs if r["status"] == "pass"]
+        lift = [1000 * _num(r, "lift_height_m") for r in rs]
+        wall = [_num(r, "wall_s") for r in rs]
+        plan = [_num(r, "plan_s") for r in rs]
+        length = [_num(r, "plan_length_rad") for r in rs]
+        stats.append([conf, _median_max(tilt), _stat(lift, np.median), _stat(plan, np.median),
+                      _stat(length, np.median), _median_max(wall)])
+    trials = [[r["trial"], r.get("configuration", ""), r["status"], r.get("failure_stage", ""),
+               r.get("failure_reason", ""), _num(r, "max_tilt_deg"), 1000 * _num(r, "lift_height_m"),
+               _num(r, "plan_s"), _num(r, "plan_length_rad")] for r in rows]
+    return [Heading("Table 6 (simulated)", 2), table6(rows, resolved),
+            Table(["configuration", "tests", "pass", "fail", "count", "failure stage/reason"], thesis,
+                  "Thesis Table 6:"),
+            Heading("Statistics per configuration", 2),
+            Table(["configuration", "max tilt (pass) deg: median / max", "lift height mm (median)", "plan s (median)",
+                   "path length rad (median)", "trial wall s (median / max)"], stats,
+                  align=["l"] + ["r"] * 5, digits=[None, None, 3, 3, 3, None]),
+            Heading("Trials", 2),
+            Table(["trial", "configuration", "status", "failure stage", "failure reason", "max tilt deg", "lift mm",
+                   "plan s", "path rad"], trials, digits=[None] * 5 + [2, 1, 3, 2])]
 
 
 def manipulation_summary(rows: list[dict]) -> dict:

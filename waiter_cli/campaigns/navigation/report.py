@@ -6,17 +6,11 @@ from pathlib import Path
 
 import numpy as np
 
+from waiter_cli.campaigns.base import failed_trials
 from waiter_cli.report.figures import pyplot, save_figure
+from waiter_cli.report.table import Block, Paragraph, Table, cell_text, num
 
 T7_COLUMNS = ["goal_x", "goal_y", "goal_theta", "achieved_x", "achieved_y", "achieved_theta"]
-
-
-def _f(v, nd=3) -> str:
-    try:
-        f = float(v)
-    except (TypeError, ValueError):
-        return "—" if v in (None, "") else str(v)
-    return "—" if not np.isfinite(f) else f"{f:.{nd}f}"
 
 
 def _vals(rows, key, only_pass=False):
@@ -29,50 +23,42 @@ def _profile(resolved) -> str:
     return resolved.get("campaign", {}).get("profile", "")
 
 
-def table7(rows: list[dict], resolved: dict) -> str:
+def table7(rows: list[dict], resolved: dict) -> list[Block]:
+    """Our Table 7 (goal and achieved pose per trial), its summary and the failed trials."""
     head = ["test"] + T7_COLUMNS + ["pos_error_mm", "yaw_error_rad", "nav_time_s", "path_length_m", "collisions",
                                     "status"]
-    lines = [f"Repeatability of one goal, achieved pose from the simulator's ground truth (thesis Table 7; "
-             f"profile {_profile(resolved)}):", "",
-             "| " + " | ".join(head) + " |", "|" + "---:|" * (len(head) - 1) + ":---|"]
-    for r in rows:
-        cells = [str(r["trial"] + 1)] + [_f(r.get(c), 4 if c.startswith("achieved") else 4) for c in T7_COLUMNS]
-        cells += [_f(r.get("pos_error_mm"), 1), _f(r.get("yaw_error_rad"), 4), _f(r.get("nav_time_s"), 1),
-                  _f(r.get("path_length_m"), 2), str(r.get("collisions", "—")), r["status"]]
-        lines.append("| " + " | ".join(cells) + " |")
+    body = [[r["trial"] + 1, *(num(r.get(c)) for c in T7_COLUMNS), num(r.get("pos_error_mm")),
+             num(r.get("yaw_error_rad")), num(r.get("nav_time_s")), num(r.get("path_length_m")), r.get("collisions"),
+             r["status"]] for r in rows]
+    caption = (f"Repeatability of one goal, achieved pose from the simulator's ground truth (thesis Table 7; "
+               f"profile {_profile(resolved)}):")
+    return [Table(head, body, caption, digits=[None] + [4] * len(T7_COLUMNS) + [1, 4, 1, 2, None, None]),
+            table7_paragraph(rows), *failed_trials(rows)]
+
+
+def table7_paragraph(rows: list[dict]) -> Paragraph:
+    """Reached / passed / collisions and the mean errors, beside the thesis's."""
+    from waiter_cli.thesis import table
+
     s = table7_summary(rows)
-    lines += ["", f"Reached {s['reached']}/{s['trials']}, passed {s['pass']}/{s['trials']}, "
-              f"collisions {s['collisions']}. Position error mean {_f(s.get('pos_error_mm_mean'), 1)} mm "
-              f"(max {_f(s.get('pos_error_mm_max'), 1)}), yaw error mean {_f(s.get('yaw_error_rad_mean'), 4)} rad "
-              f"(max {_f(s.get('yaw_error_rad_max'), 4)}); thesis: 44.6 mm (max 74 mm), ~0.011 rad."]
-    try:
-        from waiter_cli.thesis import table
-
-        t = table("table7_navigation_repeatability")
-        e = [1000 * np.hypot(float(r["achieved_x"]) - float(r["goal_x"]), float(r["achieved_y"]) - float(r["goal_y"]))
-             for r in t]
-        lines.append(f"(The thesis's rows recomputed: mean {np.mean(e):.1f} mm, max {np.max(e):.1f} mm.)")
-    except Exception:  # the thesis tables are optional here
-        pass
-    fails = [r for r in rows if r["status"] != "pass"]
-    if fails:
-        lines += ["", "Failed trials:", ""] + [f"- trial {r['trial']}: {r['failure_stage']}: {r['failure_reason']}"
-                                               for r in fails]
-    return "\n".join(lines) + "\n"
+    e = [1000 * np.hypot(float(r["achieved_x"]) - float(r["goal_x"]), float(r["achieved_y"]) - float(r["goal_y"]))
+         for r in table("table7_navigation_repeatability")]
+    f = {k: cell_text(s.get(k), 1 if k.startswith("pos") else 4)
+         for k in ("pos_error_mm_mean", "pos_error_mm_max", "yaw_error_rad_mean", "yaw_error_rad_max")}
+    return Paragraph(f"Reached {s['reached']}/{s['trials']}, passed {s['pass']}/{s['trials']}, "
+                     f"collisions {s['collisions']}. Position error mean {f['pos_error_mm_mean']} mm "
+                     f"(max {f['pos_error_mm_max']}), yaw error mean {f['yaw_error_rad_mean']} rad "
+                     f"(max {f['yaw_error_rad_max']}); thesis: 44.6 mm (max 74 mm), ~0.011 rad. "
+                     f"(The thesis's rows recomputed: mean {np.mean(e):.1f} mm, max {np.max(e):.1f} mm.)")
 
 
-def table7_terminal(rows: list[dict], resolved: dict) -> str:
-    """One screen: the achieved poses and errors (the full table is in table.md)."""
+def table7_terminal(rows: list[dict], resolved: dict) -> list[Block]:
+    """One screen: the achieved poses and errors (the full table is in table.md), the summary, the failures."""
     head = ["test", "achieved_x", "achieved_y", "achieved_theta", "err_mm", "yaw_err", "time_s", "coll", "status"]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---:|" * (len(head) - 1) + ":---|"]
-    for r in rows:
-        lines.append("| " + " | ".join([str(r["trial"] + 1), _f(r.get("achieved_x"), 4), _f(r.get("achieved_y"), 4),
-                                        _f(r.get("achieved_theta"), 4), _f(r.get("pos_error_mm"), 1),
-                                        _f(r.get("yaw_error_rad"), 4), _f(r.get("nav_time_s"), 1),
-                                        str(r.get("collisions", "")), r["status"]]) + " |")
-    full = table7(rows, resolved)
-    tail = full[full.index("Reached"):] if "Reached" in full else ""
-    return "\n".join(lines) + "\n\n" + tail
+    keys = ["achieved_x", "achieved_y", "achieved_theta", "pos_error_mm", "yaw_error_rad", "nav_time_s"]
+    body = [[r["trial"] + 1, *(num(r.get(k)) for k in keys), r.get("collisions"), r["status"]] for r in rows]
+    return [Table(head, body, digits=[None, 4, 4, 4, 1, 4, 1, None, None]), table7_paragraph(rows),
+            *failed_trials(rows)]
 
 
 def table7_summary(rows: list[dict]) -> dict:
@@ -108,34 +94,34 @@ def table8_summary(rows: list[dict]) -> dict:
     return out
 
 
-def table8(rows: list[dict], resolved: dict) -> str:
-    s = table8_summary(rows)
-    thesis = {}
-    try:
-        from waiter_cli.thesis import table
+def table8_configurations(rows: list[dict], resolved: dict) -> Table:
+    """Outcomes per configuration, beside the thesis's pass/fail."""
+    from waiter_cli.thesis import table
 
-        thesis = {r["configuration"]: r for r in table("table8_navigation_scenarios")}
-    except Exception:
-        pass
-    lines = [f"Navigation test configurations (thesis Table 8; profile {_profile(resolved)}):", "",
-             "| configuration | tests | goal reached | refused by the planner | failed | as expected | collisions "
-             "| failure stage: reason | thesis pass/fail |", "|:---|---:|---:|---:|---:|---:|---:|:---|:---|"]
-    for name, c in s.items():
-        reasons = "; ".join(f"{n}x {k}" for k, n in c["reasons"].items()) or "—"
+    thesis = {r["configuration"]: r for r in table("table8_navigation_scenarios")}
+    body = []
+    for name, c in table8_summary(rows).items():
         t = thesis.get(name)
-        tt = f"{t['pass']}/{t['fail']}" if t else "—"
-        lines.append(f"| {name} | {c['tests']} | {c['reached']} | {c['refused']} | {c['failed']} | {c['as_expected']} "
-                     f"| {c['collisions']} | {reasons} | {tt} |")
-    lines += ["", "'as expected': the goal reached without contact, or (goal too close to the wall) the goal "
-              "refused by the global planner because it lies in the inflated zone, as the thesis requires.", "",
-              "| trial | configuration | outcome | status | collisions | pos_error_mm | nav_time_s | max_speed "
-              "| failure_stage | failure_reason |", "|---:|:---|:---|:---|---:|---:|---:|---:|:---|:---|"]
-    for r in rows:
-        lines.append(f"| {r['trial']} | {r.get('configuration', '')} | {r.get('outcome', '')} | {r['status']} | "
-                     f"{r.get('collisions', '')} | {_f(r.get('pos_error_mm'), 1)} | {_f(r.get('nav_time_s'), 1)} | "
-                     f"{_f(r.get('max_speed'), 2)} | {r['failure_stage']} | "
-                     f"{r['failure_reason'] or r.get('refusal_reason', '')} |")
-    return "\n".join(lines) + "\n"
+        body.append([name, c["tests"], c["reached"], c["refused"], c["failed"], c["as_expected"], c["collisions"],
+                     "; ".join(f"{n}x {k}" for k, n in c["reasons"].items()) or None,
+                     f"{t['pass']}/{t['fail']}" if t else None])
+    return Table(["configuration", "tests", "goal reached", "refused by the planner", "failed", "as expected",
+                  "collisions", "failure stage: reason", "thesis pass/fail"], body,
+                 f"Navigation test configurations (thesis Table 8; profile {_profile(resolved)}):",
+                 ["l"] + ["r"] * 6 + ["l", "l"],
+                 ["'as expected': the goal reached without contact, or (goal too close to the wall) the goal "
+                  "refused by the global planner because it lies in the inflated zone, as the thesis requires."])
+
+
+def table8(rows: list[dict], resolved: dict) -> list[Block]:
+    """The configurations table and every trial."""
+    body = [[r["trial"], r.get("configuration", ""), r.get("outcome", ""), r["status"], r.get("collisions", ""),
+             num(r.get("pos_error_mm")), num(r.get("nav_time_s")), num(r.get("max_speed")), r["failure_stage"],
+             r["failure_reason"] or r.get("refusal_reason", "")] for r in rows]
+    trials = Table(["trial", "configuration", "outcome", "status", "collisions", "pos_error_mm", "nav_time_s",
+                    "max_speed", "failure_stage", "failure_reason"], body,
+                   align=["r", "l", "l", "l", "r", "r", "r", "r", "l", "l"], digits=[None] * 5 + [1, 1, 2, None, None])
+    return [table8_configurations(rows, resolved), trials]
 
 
 def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path, scatter: bool) -> list[Path]:
@@ -200,15 +186,12 @@ def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Pa
         dy = np.array([1000 * (r["achieved_y"] - gy) for r in ok])
         th = np.array([r["achieved_theta"] for r in ok])
         ax.quiver(dx, dy, np.cos(th), np.sin(th), color="tab:blue", scale=12, width=0.006, label="ours")
-        try:
-            from waiter_cli.thesis import table
+        from waiter_cli.thesis import table
 
-            t = table("table7_navigation_repeatability")
-            tx = [1000 * (float(r["achieved_x"]) - float(r["goal_x"])) for r in t]
-            ty = [1000 * (float(r["achieved_y"]) - float(r["goal_y"])) for r in t]
-            ax.plot(tx, ty, "o", color="tab:gray", mfc="none", label="thesis (Table 7)")
-        except Exception:
-            pass
+        t = table("table7_navigation_repeatability")
+        tx = [1000 * (float(r["achieved_x"]) - float(r["goal_x"])) for r in t]
+        ty = [1000 * (float(r["achieved_y"]) - float(r["goal_y"])) for r in t]
+        ax.plot(tx, ty, "o", color="tab:gray", mfc="none", label="thesis (Table 7)")
         ax.plot(0, 0, "r+", ms=14, mew=2, label="goal")
         ax.quiver([0], [0], [np.cos(gt)], [np.sin(gt)], color="red", scale=12, width=0.004)
         lim = max(80.0, float(np.max(np.abs(np.r_[dx, dy, 0]))) * 1.2)

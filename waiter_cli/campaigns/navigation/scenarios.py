@@ -9,6 +9,7 @@ from waiter_cli.campaigns.base import TrialContext, TrialResult
 from waiter_cli.campaigns.configurations import configuration_for
 from waiter_cli.campaigns.navigation.kind import LOST_M, Navigation, drive_trial, verdict
 from waiter_cli.campaigns.navigation.params import ScenariosParams
+from waiter_cli.navigation.skill import nav_failure
 
 
 class NavigationScenarios(Navigation):
@@ -37,10 +38,11 @@ class NavigationScenarios(Navigation):
         if conf.expect == "refuse":
             refused = res.stage == "global_planner" and "inflated zone" in res.reason
             m["refusal_reason"] = res.reason if refused else ""
-            if refused and not res.collisions:
+            failure = nav_failure(res)
+            if failure is not None and failure.stage == "collision":
+                return TrialResult("fail", m, failure.stage, failure.reason, arts)
+            if refused:
                 return TrialResult("pass", m, artifacts=arts)
-            if res.collisions:
-                return TrialResult("fail", m, "collision", f"contact with {m['collided_with']}", arts)
             return TrialResult("fail", m, "global_planner", "goal too close to the wall was not refused"
                                + (" (the robot drove there)" if res.reached else f"; {res.stage}: {res.reason}"), arts)
         m["refusal_reason"] = ""
@@ -53,9 +55,9 @@ class NavigationScenarios(Navigation):
         return table8(rows, resolved)
 
     def terminal_table(self, rows, resolved):
-        from waiter_cli.campaigns.navigation.report import table8
+        from waiter_cli.campaigns.navigation.report import table8_configurations
 
-        return table8(rows, resolved).split("\n\n| trial |")[0] + "\n"
+        return [table8_configurations(rows, resolved)]
 
     def plots(self, rows, out_dir, resolved, artifacts_dir):
         from waiter_cli.campaigns.navigation.report import nav_plots

@@ -93,12 +93,12 @@ class Perception(CampaignKind):
             return TrialResult("fail", m, "perception", reason, artifacts)
         return TrialResult("pass", m, artifacts=artifacts)
 
-    def tables(self, rows: list[dict], resolved: dict) -> str:
+    def tables(self, rows: list[dict], resolved: dict) -> list:
         from waiter_cli.campaigns.perception.report import perception_tables
 
         return perception_tables(rows, resolved)
 
-    def terminal_table(self, rows: list[dict], resolved: dict) -> str:
+    def terminal_table(self, rows: list[dict], resolved: dict) -> list:
         from waiter_cli.campaigns.perception.report import perception_terminal_table
 
         return perception_terminal_table(rows)

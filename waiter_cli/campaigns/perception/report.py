@@ -6,21 +6,13 @@ from pathlib import Path
 
 import numpy as np
 
+from waiter_cli.campaigns.base import failed_trials
 from waiter_cli.report.figures import pyplot, save_figure
+from waiter_cli.report.table import Block, Table, num
 
 AXES = ("x", "y", "z")
 SIDES = ("left", "right")
 TABLE5_COLUMNS = [f"{s}_{kind}_{a}" for s in SIDES for kind in ("actual", "computed") for a in AXES]
-
-
-def _fmt(v, nd=4) -> str:
-    if v is None:
-        return "—"
-    try:
-        f = float(v)
-    except (TypeError, ValueError):
-        return str(v)
-    return "—" if not np.isfinite(f) else f"{f:.{nd}f}"
 
 
 def _errors_mm(rows: list[dict], side: str) -> np.ndarray:
@@ -40,53 +32,47 @@ def _thesis_errors_mm() -> dict[str, np.ndarray]:
     return out
 
 
-def perception_tables(rows: list[dict], resolved: dict) -> str:
+def perception_tables(rows: list[dict], resolved: dict) -> list[Block]:
+    """Our Table 5, the 3D error summary, the thesis's Table 5 (thesis profile) and the failed trials."""
     header = ["test"] + TABLE5_COLUMNS + ["left_err_3d_mm", "right_err_3d_mm", "status"]
-    lines = ["Handle positions in base_footprint (m), as in the thesis's Table 5:", "",
-             "| " + " | ".join(header) + " |", "|" + "---:|" * (len(header) - 1) + ":---|"]
-    for r in rows:
-        cells = [str(r["trial"] + 1)] + [_fmt(r.get(c)) for c in TABLE5_COLUMNS]
-        cells += [_fmt(r.get("left_err_3d_mm"), 1), _fmt(r.get("right_err_3d_mm"), 1), r["status"]]
-        lines.append("| " + " | ".join(cells) + " |")
-    lines += [""] + error_summary(rows)
+    body = [[r["trial"] + 1, *(num(r.get(c)) for c in TABLE5_COLUMNS), num(r.get("left_err_3d_mm")),
+             num(r.get("right_err_3d_mm")), r["status"]] for r in rows]
+    doc: list[Block] = [Table(header, body, "Handle positions in base_footprint (m), as in the thesis's Table 5:",
+                              digits=[None] + [4] * len(TABLE5_COLUMNS) + [1, 1, None]),
+                        error_summary(rows)]
     if resolved["campaign"]["profile"] == "thesis":
-        lines += ["", "The thesis's own Table 5 (m), beside ours:", "",
-                  "| test | " + " | ".join(TABLE5_COLUMNS) + " |", "|" + "---:|" * (len(TABLE5_COLUMNS) + 1)]
         from waiter_cli.thesis import table
 
-        for r in table("table5_perception"):
-            lines.append(f"| {r['test']} | " + " | ".join(_fmt(r[c]) for c in TABLE5_COLUMNS) + " |")
-    failures = [r for r in rows if r["status"] != "pass"]
-    if failures:
-        lines += ["", "Failed trials:", ""] + [f"- trial {r['trial']}: {r['failure_stage']}: {r['failure_reason']}"
-                                               for r in failures]
-    return "\n".join(lines) + "\n"
+        thesis = [[int(r["test"]), *(num(r[c]) for c in TABLE5_COLUMNS)] for r in table("table5_perception")]
+        doc.append(Table(["test"] + TABLE5_COLUMNS, thesis, "The thesis's own Table 5 (m), beside ours:",
+                         digits=[None] + [4] * len(TABLE5_COLUMNS)))
+    return doc + failed_trials(rows)
 
 
-def error_summary(rows: list[dict]) -> list[str]:
-    lines = ["3D error per handle (mm):", "", "| handle | found | mean | max | thesis mean | thesis max |",
-             "|:---|---:|---:|---:|---:|---:|"]
+def error_summary(rows: list[dict]) -> Table:
+    """Mean and max 3D error per handle, ours beside the thesis's."""
     thesis = _thesis_errors_mm()
+    body = []
     for side in SIDES:
-        e = _errors_mm(rows, side)
-        t = thesis[side]
-        mean = f"{e.mean():.1f}" if len(e) else "—"
-        mx = f"{e.max():.1f}" if len(e) else "—"
-        lines.append(f"| {side} | {len(e)}/{len(rows)} | {mean} | {mx} | {t.mean():.1f} | {t.max():.1f} |")
-    return lines
+        e, t = _errors_mm(rows, side), thesis[side]
+        body.append([side, f"{len(e)}/{len(rows)}", float(e.mean()) if len(e) else None,
+                     float(e.max()) if len(e) else None, float(t.mean()), float(t.max())])
+    return Table(["handle", "found", "mean", "max", "thesis mean", "thesis max"], body, "3D error per handle (mm):",
+                 ["l"] + ["r"] * 5, digits=[None, None, 1, 1, 1, 1])
 
 
-def perception_terminal_table(rows: list[dict]) -> str:
-    """Errors per trial and axis (mm), narrow enough for a terminal."""
+TERMINAL_ROWS = 40
+
+
+def perception_terminal_table(rows: list[dict]) -> list[Block]:
+    """Errors per trial and axis (mm), narrow enough for a terminal, and the error summary."""
+    keys = [f"{s}_err_{a}_mm" for s in SIDES for a in AXES + ("3d",)]
     head = ["trial"] + [f"{s[0].upper()} {a}" for s in SIDES for a in AXES + ("3d",)] + ["status"]
-    lines = ["Computed - actual handle position (mm):", "", "| " + " | ".join(head) + " |",
-             "|" + "---:|" * (len(head) - 1) + ":---|"]
-    for r in rows[:40]:
-        cells = [str(r["trial"])] + [_fmt(r.get(f"{s}_err_{a}_mm"), 1) for s in SIDES for a in AXES + ("3d",)]
-        lines.append("| " + " | ".join(cells + [r["status"]]) + " |")
-    if len(rows) > 40:
-        lines.append(f"| ... {len(rows) - 40} more in table.md | |")
-    return "\n".join(lines + [""] + error_summary(rows)) + "\n"
+    body = [[r["trial"], *(num(r.get(k)) for k in keys), r["status"]] for r in rows[:TERMINAL_ROWS]]
+    notes = [f"... {len(rows) - TERMINAL_ROWS} more in table.md"] if len(rows) > TERMINAL_ROWS else []
+    return [Table(head, body, "Computed - actual handle position (mm):", notes=notes,
+                  digits=[None] + [1] * len(keys) + [None]),
+            error_summary(rows)]
 
 
 def perception_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> list[Path]:
