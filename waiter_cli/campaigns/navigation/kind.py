@@ -1,12 +1,18 @@
 """``navigation`` (thesis Table 7) and ``navigation_scenarios`` (thesis Table 8).
 
-One trial: build the scenario's world (the robot at its start pose + seeded jitter; for
-Table 8 the configuration's scenario, e.g. with an added obstacle that is not in the map),
-load the map made by ``waiter map`` (``scenarios/maps/WORLD.yaml``; built once per process
-with the mapper if missing), and drive to the goal with :class:`Navigator` (sensors only:
-LiDAR, depth camera, wheel odometry). The achieved pose is read from the simulator's
-ground truth after the robot stopped, for scoring only. A contact between the robot and
-anything but the floor is a collision and fails the trial.
+Task description: build the scenario's world (for Table 8 the configuration's scenario,
+e.g. with an added obstacle that is not in the map), load the map made by ``waiter map``
+(``scenarios/maps/WORLD.yaml``; built once per process with the mapper if missing), and
+drive to the goal with :class:`Navigator` (sensors only: LiDAR, depth camera, wheel odometry).
+
+Randomizations (per trial seed): the start-pose jitter (``placement``), LiDAR and depth
+noise (``lidar``, ``camera``), wheel slip (``odometry``), the particle filter (``pf``).
+
+Success conditions: the goal reached within the profile's tolerances with no collision (a
+contact between the robot and anything but the floor), and the true pose, read from the
+simulator after the robot stopped and only for scoring, within ``LOST_M`` of the goal
+(else stage ``localisation``). Table 8's "goal too close to the wall" passes when the
+global planner refuses it.
 
 Profiles: ``safe`` (0.35 m/s, 1.0 rad/s; camera tilted to see table tops; inflation 0.6 local /
 1.0 global, goal tolerance 0.01 m / 0.015 rad) and ``fast`` (the thesis's tests: 1.85 m/s,

@@ -1,10 +1,16 @@
 """``perception``: locate the tray's two handles in the Xtion cloud (thesis Table 5, Fig. 25).
 
-One trial: build the scene (robot, table, tray; seeded placement jitter), point the PTU at
-the tray (LookAtTheTray: pan 0, tilt -0.7), capture k depth frames with seeded noise,
-express each cloud in base_footprint through the robot's own kinematics (Pinocchio, from
-the measured PTU angles), run the pipeline, average the k estimates, and score them
-against the ground-truth handle points of the tray's actual pose.
+Task description: build the scene (robot, table, tray), point the PTU at the tray
+(LookAtTheTray: pan 0, tilt -0.7), capture k depth frames, express each cloud in
+base_footprint through the robot's own kinematics (Pinocchio, from the measured PTU
+angles, not from ground truth), run the pipeline and average the k estimates.
+
+Randomizations (per trial seed): the depth noise of every frame (stream ``camera``), the
+RANSAC draws (``ransac``), the tray's placement jitter if the scenario has one (``placement``).
+
+Success conditions: both handles found, each within ``tolerance_m`` (the gripper's slack,
+11.5 mm) of the ground-truth handle point of the tray's actual pose; ground truth is read
+only here, for scoring.
 """
 
 from __future__ import annotations
