@@ -34,8 +34,8 @@ def planner_medians(repeats: int) -> None:
     from waiter_cli.kinematics.phoebe import DOWN_RIGHT, mirror_right_to_left
     from waiter_cli.manipulation import kinematics as K
     from waiter_cli.manipulation.planner import PLANNERS, plan, seed_ompl
-    from waiter_cli.manipulation.sim_scene import PlanningScene
     from waiter_cli.paths import REPO_ROOT
+    from waiter_cli.sim.planning_scene import PlanningScene
 
     seed_ompl(1)
     scen, world = load_scenario("cafe_manipulation", REPO_ROOT / "campaigns" / "_.yaml")

@@ -1,5 +1,7 @@
 """Manipulation in simulation: planning scene, dense re-check of a planned path, grasp
-failures from a wrong perceived position, a lifted tray within the tilt bound (one trial)."""
+failures from a wrong perceived position (a Failure from the pick skill), a lifted tray
+within the tilt bound (one trial). ``_scene`` and ``pick_with`` are shared with
+test_skills_manip.py."""
 
 from __future__ import annotations
 
@@ -9,11 +11,12 @@ from waiter_cli.config.resolve import load_scenario
 from waiter_cli.kinematics.phoebe import DOWN_RIGHT, mirror_right_to_left
 from waiter_cli.manipulation import kinematics as K
 from waiter_cli.manipulation.params import ManipulationParams
-from waiter_cli.manipulation.planner import plan, seed_ompl
-from waiter_cli.manipulation.sim_scene import PlanningScene
+from waiter_cli.manipulation.planner import path_valid, plan, seed_ompl
 from waiter_cli.paths import REPO_ROOT
 from waiter_cli.sim.client import open_client
+from waiter_cli.sim.planning_scene import PlanningScene
 from waiter_cli.sim.world import build_world
+from waiter_cli.skills import Failure
 
 ORIGIN = REPO_ROOT / "campaigns" / "_.yaml"
 SMALL = {"sensors": {"camera": {"width": 320, "height": 240}}}
@@ -43,7 +46,7 @@ def test_planned_path_is_collision_free_when_rechecked_densely():
         assert res.ok and ps.valid(res.q, mirror_right_to_left(res.q))
         out = plan(DOWN_RIGHT, res.q, ar.lower, ar.upper, ps.checker("mirror"), "RRTConnect", 3.0, 0.005)
         assert out.ok, out.reason
-        ok, bad = ps.path_valid(out.path, "mirror", max_step=0.005)
+        ok, bad = path_valid(ps.checker("mirror"), out.path, max_step=0.005)
         assert ok, f"collision at dense index {bad}"
     finally:
         ps.close()
@@ -63,29 +66,35 @@ def test_scene_detects_a_gripper_inside_the_tray():
         ps.close()
 
 
-def _pick_with(handle_shift, model="tray1"):
-    from waiter_cli.manipulation.pick import PickPlace
+def pick_with(handle_shift, model="tray1", then_place=False):
+    """The pick skill (then place, if asked) on the shipped scene without jitter, from the
+    ground-truth handle points moved by ``handle_shift``: (pick result, place result, log)."""
+    from waiter_cli.manipulation.skills import ArmLog, pick, place
 
     seed_ompl(5)
     scen, world = _scene(model)
     params = ManipulationParams()
+    log, placed = ArmLog(), None
     with open_client() as client:
         sim = build_world(client, scen, world, None)
         h = sim.handles_in_base()
         st = scen.robot.start
-        ps = PlanningScene(world, (st.x, st.y, st.yaw), None, None)
+        ps = PlanningScene(world, (st.x, st.y, st.yaw))
         try:
-            out = PickPlace(sim, ps, params, np.random.default_rng(0)).run(h["right"] + handle_shift,
-                                                                        h["left"] + handle_shift)
+            picked = pick(sim, ps, params, np.random.default_rng(0), h["right"] + handle_shift,
+                          h["left"] + handle_shift, log)
+            if then_place and not isinstance(picked, Failure):
+                placed = place(sim, ps, picked)
         finally:
             ps.close()
-    return out
+    return picked, placed, log
 
 
 def test_grasp_on_a_tray_2cm_off_the_perceived_position_fails():
-    out = _pick_with(np.array([0.02, 0.0, 0.0]))
-    assert out.status == "fail"
+    out, _, log = pick_with(np.array([0.02, 0.0, 0.0]))
+    assert isinstance(out, Failure)
     assert out.stage in ("handle_collision", "grasp"), (out.stage, out.reason)
+    assert log.metrics["sim_time_s"] > 0 and log.monitor.t  # measured up to the failure
 
 
 def test_campaign_trial_lifts_the_tray_level(tmp_path):

@@ -2,7 +2,8 @@
 
 ``plan(start, goal, lower, upper, is_valid, planner=..., time_limit=..., seed=...)`` plans
 a collision-free joint path with RRTConnect (default), PRM*, RRT* or BIT*, simplifies it,
-and returns a ``PlanResult`` (waypoints, planning and simplification time, path length).
+and returns a ``PlanResult`` (waypoints, planning and simplification time, path length);
+``path_valid(is_valid, path, max_step)`` re-checks a path densely.
 
 OMPL's global RNG can only be seeded before any OMPL RNG exists in the process:
 ``seed_ompl(seed)`` must be the first OMPL call of a process (the manipulation kind runs
@@ -125,3 +126,11 @@ def densify(path, max_step: float = 0.02) -> np.ndarray:
         k = max(1, int(np.ceil(np.max(np.abs(b - a)) / max_step)))
         out.extend(a + (b - a) * (j / k) for j in range(1, k + 1))
     return np.array(out)
+
+
+def path_valid(is_valid, path, max_step: float = 0.01) -> tuple[bool, int]:
+    """Dense re-check of a joint path (every ``max_step`` rad); (valid, first bad index)."""
+    for i, q in enumerate(densify(path, max_step)):
+        if not is_valid(q):
+            return False, i
+    return True, -1

@@ -1,8 +1,10 @@
 """LookAtTheTray + DetectHandles, shared by the campaigns that start from perception.
 
-Points the PTU, captures k depth frames with seeded noise, expresses each cloud in
-base_footprint through the robot's own kinematics (Pinocchio, from the measured PTU
-angles, not from ground truth), runs the handle pipeline and averages the k estimates.
+``look_and_locate`` points the PTU, captures k depth frames with seeded noise, expresses
+each cloud in base_footprint through the robot's own kinematics (Pinocchio, from the
+measured PTU angles, not from ground truth), runs the handle pipeline and averages the k
+estimates (found or not: the perception campaign scores both). ``perceive`` is the skill:
+the same, or ``Failure("perception", ...)`` when the handles are not found.
 """
 
 from __future__ import annotations
@@ -11,6 +13,8 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from waiter_cli.skills import Failure
 
 
 @dataclass
@@ -46,3 +50,11 @@ def look_and_locate(ctx, sim, camera_setup, pipeline, pan: float, tilt: float, s
     for stage in est.timings_s:
         t[f"{stage}_s"] = sum(r.timings_s.get(stage, 0.0) for r in readings)
     return Sensed(est, readings, points, t)
+
+
+def perceive(ctx, sim, camera_setup, pipeline, pan: float, tilt: float, settle_s: float) -> Sensed | Failure:
+    """``look_and_locate``, or ``Failure("perception", "handles not found (<why>)")``."""
+    sensed = look_and_locate(ctx, sim, camera_setup, pipeline, pan, tilt, settle_s)
+    if not sensed.estimate.found:
+        return Failure("perception", f"handles not found ({sensed.estimate.reason})")
+    return sensed

@@ -3,11 +3,23 @@
 One campaign, several configurations (Tray1, Tray2): ``params.configurations`` lists them
 in order with a scenario and a trial count each; trial i runs the configuration whose
 range contains i (Tray1: 0..29, Tray2: 30..59 by default) and its row names it in
-``configuration``. A trial: build the configuration's world (seeded base-pose and tray
-jitter), LookAtTheTray (PTU 0, -0.7), capture k depth frames, ``locate_handles``, and drive
-the pick with the DETECTED handle points (never ground truth) through
-``waiter_cli.manipulation.pick``. OMPL is seeded per trial (``stream_seed('planner')``) in
-a fresh process per trial, so the same seed gives the same row.
+``configuration``.
+
+Task description: build the configuration's world, then the skills ``perceive``
+(LookAtTheTray: pan 0, tilt -0.7, k depth frames, ``locate_handles``) -> ``pick`` with the
+DETECTED handle points (never ground truth) -> ``place`` on the same table. The planning
+scene has the robot at the base pose it believes (the nominal start: no localisation here).
+
+Randomizations (per trial seed): the robot's start and the tray's placement jitter
+(stream ``placement``), the depth noise (``camera``), the RANSAC draws (``ransac``), the IK
+restarts (``ik``) and OMPL (``planner``: seeded once per process, each trial runs in a
+fresh one, so the same seed gives the same row).
+
+Success conditions: no skill returns a Failure; the first one is the row's failure stage
+and reason (perception, ik, planning, cartesian_path, handle_collision, grasp,
+unequal_arms, dropped, place_collision): the tray rises at least ``lift_m - drop_m``, tilts
+at most ``tilt_deg`` while carried, and ends released, resting on the table (within
+``on_table_m``) and level (within ``level_deg``).
 """
 
 from __future__ import annotations
@@ -50,20 +62,21 @@ class Manipulation(CampaignKind):
         return out
 
     def _trial(self, ctx, p, conf, scen, world) -> TrialResult:
-        from waiter_cli.perception.skill import look_and_locate
-        from waiter_cli.manipulation.pick import PickPlace
-        from waiter_cli.manipulation.sim_scene import PlanningScene
+        from waiter_cli.manipulation.skills import ArmLog, pick, place
         from waiter_cli.perception.params import PerceptionParams
+        from waiter_cli.perception.skill import perceive
         from waiter_cli.sim.client import open_client
+        from waiter_cli.sim.planning_scene import PlanningScene
         from waiter_cli.sim.world import build_world
+        from waiter_cli.skills import failed
 
         m: dict[str, Any] = {}
         t0 = time.perf_counter()
         pipe = PerceptionParams.model_validate(p.pipelines[conf.name])
+        log = ArmLog()
         with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
             sim = build_world(client, scen, world, ctx.rng("placement"))
-            est = look_and_locate(ctx, sim, scen.sensors.camera, pipe, p.ptu.pan, p.ptu.tilt,
-                                  p.ptu_settle_s).estimate
+            sensed = perceive(ctx, sim, scen.sensors.camera, pipe, p.ptu.pan, p.ptu.tilt, p.ptu_settle_s)
             actual = sim.handles_in_base()
             m["perception_s"] = round(time.perf_counter() - t0, 4)
             bx, by, byaw = sim.robot.base_pose()
@@ -71,40 +84,45 @@ class Manipulation(CampaignKind):
             m["base_err_x_mm"] = round(1000 * (bx - st.x), 3)
             m["base_err_y_mm"] = round(1000 * (by - st.y), 3)
             m["base_err_yaw_deg"] = round(float(np.degrees(byaw - st.yaw)), 4)
-            if not est.found:
-                return TrialResult("fail", m, "perception", f"handles not found ({est.reason})")
+            if failed(sensed):
+                return TrialResult("fail", m, sensed.stage, sensed.reason)
+            est = sensed.estimate
             for side in ("left", "right"):
                 m[f"{side}_handle_err_mm"] = round(1000 * float(np.linalg.norm(getattr(est, side) - actual[side])), 3)
-            scene = PlanningScene(world, (st.x, st.y, st.yaw), None, None)
+            scene = PlanningScene(world)
             try:
-                pick = PickPlace(sim, scene, p, ctx.rng("ik"))
-                outcome = pick.run(est.right, est.left)
+                scene.set_base_pose(st.x, st.y, st.yaw)  # where the robot believes it is: no localisation here
+                res = pick(sim, scene, p, ctx.rng("ik"), est.right, est.left, log)
+                if not failed(res):
+                    res = place(sim, scene, res)
             finally:
                 scene.close()
-        m.update({k: (round(v, 5) if isinstance(v, float) else v) for k, v in outcome.metrics.items()})
+        m.update({k: (round(v, 5) if isinstance(v, float) else v) for k, v in log.metrics.items()})
         m["plan_s"] = round(m.get("plan_s", 0.0), 4)
         m["plan_length_rad"] = round(m.get("plan_length_rad", 0.0), 4)
         m["planner"] = p.planner.name
         m.setdefault("lift_height_m", float("nan"))
         m.setdefault("max_tilt_deg", 0.0)
-        mon = outcome.monitor
+        mon = log.monitor
         arts = {}
-        if mon is not None and mon.t:
+        if mon.t:
             arts = {"t": np.asarray(mon.t), "tilt": np.asarray(mon.tilt), "z": np.asarray(mon.z),
                     "roll": np.asarray(mon.roll), "pitch": np.asarray(mon.pitch),
                     "stage": np.asarray(mon.stage)}
-        return TrialResult(outcome.status, m, outcome.stage, outcome.reason, arts)
+        if failed(res):
+            return TrialResult("fail", m, res.stage, res.reason, arts)
+        return TrialResult("pass", m, "", "", arts)
 
     # ------------------------------------------------------------------ output
-    def tables(self, rows: list[dict], resolved: dict) -> str:
+    def tables(self, rows: list[dict], resolved: dict) -> list:
         from waiter_cli.campaigns.manipulation.report import manipulation_tables
 
         return manipulation_tables(rows, resolved)
 
-    def terminal_table(self, rows: list[dict], resolved: dict) -> str:
+    def terminal_table(self, rows: list[dict], resolved: dict) -> list:
         from waiter_cli.campaigns.manipulation.report import table6
 
-        return table6(rows, resolved)
+        return [table6(rows, resolved)]
 
     def plots(self, rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
         from waiter_cli.campaigns.manipulation.report import manipulation_plots

@@ -1,12 +1,14 @@
 """The planning scene: a separate PyBullet DIRECT client used only for collision checks.
 
-It holds what the robot believes: the static world at the robot's NOMINAL pose (the map;
-the real base may be a few mm / degrees off), Phoebe with a fixed base, and the tray at the
-pose PERCEIVED from the two detected handle points (never the ground truth). Validity of a
-joint configuration = no contact (within ``margin``) between the robot and the tray table
-or the tray, and no self-collision between the arms or an arm and the body, except for an
-allowed-collision list (links of one arm within two joints of each other, the fingers with
-their wrist, and pairs already touching in the reference "down" pose), as in MoveIt's SRDF.
+It holds what the robot believes: the static world (the map), Phoebe with a fixed base at
+the base pose it believes it is at (``set_base_pose``; the real base may be a few mm /
+degrees off), and the tray at the pose PERCEIVED from the two detected handle points (never
+the ground truth). Validity of a joint configuration = no contact (within ``margin``)
+between the robot and the obstacles (the tray table, the tray) and no self-collision
+between the arms or an arm and the body, except for an allowed-collision list (links of one
+arm within two joints of each other, the fingers with their wrist, and pairs already
+touching in the reference "down" pose), as in MoveIt's SRDF. The dense re-check of a path
+is ``manipulation.planner.path_valid`` over ``checker``.
 """
 
 from __future__ import annotations
@@ -29,21 +31,17 @@ def _chain_links(side: str) -> list[str]:
 
 
 class PlanningScene:
-    def __init__(self, world, nominal_pose, tray_urdf: str | None, tray_pose_world: np.ndarray | None,
-                 obstacles=("tray_table",), margin: float = 0.004):
+    def __init__(self, world, base_pose=(0.0, 0.0, 0.0), tray_urdf: str | None = None,
+                 tray_pose_world: np.ndarray | None = None, obstacles=("tray_table",), margin: float = 0.004):
         from waiter_cli.sim.world import _build_static
 
         self.client = connect(False)
         self.margin = margin
         self.bodies = _build_static(self.client, world)
         self.obstacles = {n: self.bodies[n] for n in obstacles if n in self.bodies}
-        x, y, yaw = nominal_pose
-        self.T_world_base = np.eye(4)
-        self.T_world_base[:3, :3] = [[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]]
-        self.T_world_base[:3, 3] = (x, y, 0.0)
-        self.robot = p.loadURDF(str(robot_models_dir() / "phoebe.urdf"), [x, y, 0.0],
-                                p.getQuaternionFromEuler([0, 0, yaw]), useFixedBase=True,
-                                flags=p.URDF_USE_SELF_COLLISION, physicsClientId=self.client)
+        self.robot = p.loadURDF(str(robot_models_dir() / "phoebe.urdf"), [0.0, 0.0, 0.0], [0, 0, 0, 1],
+                                useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=self.client)
+        self.set_base_pose(*base_pose)
         self.joint_index, self.link_name = {}, {-1: "base_footprint"}
         for j in range(p.getNumJoints(self.robot, physicsClientId=self.client)):
             info = p.getJointInfo(self.robot, j, physicsClientId=self.client)
@@ -59,6 +57,19 @@ class PlanningScene:
     def close(self) -> None:
         if p.isConnected(physicsClientId=self.client):
             p.disconnect(physicsClientId=self.client)
+
+    def set_base_pose(self, x: float, y: float, yaw: float) -> None:
+        """Put the robot model at the base pose the robot believes (world frame); updates
+        ``T_world_base``. The static world and a tray already set stay where they are."""
+        self.T_world_base = np.eye(4)
+        self.T_world_base[:3, :3] = [[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]]
+        self.T_world_base[:3, 3] = (x, y, 0.0)
+        p.resetBasePositionAndOrientation(self.robot, [x, y, 0.0], p.getQuaternionFromEuler([0, 0, yaw]),
+                                          physicsClientId=self.client)
+
+    def add_obstacle(self, name: str) -> None:
+        """Check the robot against the world object ``name`` too (e.g. another table)."""
+        self.obstacles[name] = self.bodies[name]
 
     def set_tray(self, urdf: str, T_world: np.ndarray) -> None:
         from scipy.spatial.transform import Rotation
@@ -142,13 +153,3 @@ class PlanningScene:
         if mode == "mirror":
             return lambda q: self.valid(q, mirror_right_to_left(q), ignore)
         return lambda q: self.valid(q[:7], q[7:], ignore)
-
-    def path_valid(self, path, mode: str, max_step: float = 0.01, ignore=()) -> tuple[bool, int]:
-        """Dense re-check of a joint path (every ``max_step`` rad); (valid, first bad index)."""
-        from waiter_cli.manipulation.planner import densify
-
-        ok = self.checker(mode, ignore)
-        for i, q in enumerate(densify(path, max_step)):
-            if not ok(q):
-                return False, i
-        return True, -1

@@ -1,6 +1,8 @@
-"""Execution in the physics client: both arms follow one time-parameterised joint
+"""Arm execution in the physics client: both arms follow one time-parameterised joint
 trajectory in lockstep (position motors, joint speed limit 1 rad/s), grippers close with
 force, and a monitor records the tray's tilt/height and the contacts that decide failures.
+Used by ``waiter_cli.manipulation.pick``; a trajectory is any object with ``duration`` (s)
+and ``sample(t)`` -> 14 joint values (right arm then left), e.g. ``manipulation.timing.Trajectory``.
 
 Grasp model: friction and contact only, no constraint to the tray ever. The fingers are
 position motors with a force limit (``GRIPPER_FORCE`` N); the tray is carried by the contact
@@ -21,8 +23,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pybullet as p
-
-from waiter_cli.manipulation.timing import Trajectory
 
 SIDES = ("right", "left")
 
@@ -54,16 +54,18 @@ class Monitor:
 
 
 class Executor:
-    def __init__(self, sim, every: int = 6):
+    def __init__(self, sim, every: int = 6, monitor: Monitor | None = None):
         self.sim = sim
         self.client = sim.client
         self.robot = sim.robot
         self.dt = sim.time_step
         self.time = 0.0
         self.every = every
-        self.mon = Monitor()
+        self.mon = monitor if monitor is not None else Monitor()
         self._k = 0
-        self.table_id = sim.bodies.get(sim.scenario.tray.table) if sim.scenario.tray else None
+        self.table_id = None  # the table whose contacts count (robot-table, tray-table)
+        if sim.scenario.tray:
+            self.use_table(sim.scenario.tray.table)
         self.finger_links = {s: (self.robot.links[f"{s}_arm_gripper_finger1_link"],
                                  self.robot.links[f"{s}_arm_gripper_finger2_link"]) for s in SIDES}
 
@@ -77,6 +79,10 @@ class Executor:
                 c = p.createConstraint(b, f1, b, f2, p.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
                                        physicsClientId=self.client)
                 p.changeConstraint(c, gearRatio=1.0, maxForce=200.0, erp=0.2, physicsClientId=self.client)
+
+    def use_table(self, name: str) -> None:
+        """Count contacts with the table ``name`` (the one the tray is taken from or put on)."""
+        self.table_id = self.sim.bodies.get(name)
 
     # ------------------------------------------------------------------ stepping
     def _sample(self, stage: str) -> None:
@@ -103,7 +109,7 @@ class Executor:
     def wait(self, seconds: float, stage: str, probe=None) -> None:
         self.step(stage, int(round(seconds / self.dt)), probe)
 
-    def follow(self, traj: Trajectory, stage: str, settle_s: float = 0.25, probe=None) -> None:
+    def follow(self, traj, stage: str, settle_s: float = 0.25, probe=None) -> None:
         """Both arms along ``traj`` (14 columns: right then left) in lockstep."""
         n = int(math.ceil(traj.duration / self.dt))
         for i in range(1, n + 1):
