@@ -11,8 +11,6 @@ from __future__ import annotations
 import os
 import shutil
 from collections.abc import Callable
-from concurrent.futures import TimeoutError as FutureTimeout
-from concurrent.futures import as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,7 +21,6 @@ from waiter_cli.config.resolved import Resolved
 from waiter_cli.errors import UserError
 from waiter_cli.runner.store import ResultsStore
 from waiter_cli.runner.outputs import write_outputs
-from waiter_cli.runner.worker import error_row, init_worker, run_one
 
 OUTPUTS = ("trials.db", "trials.db-wal", "trials.db-shm", "trials.csv", "summary.json", "table.md", "table.tex",
            "tables.json", "campaign.yaml", "plots", "artifacts", "worker.log")
@@ -80,10 +77,12 @@ def save_artifacts(out_dir: Path, trial: int, artifacts: dict) -> None:
 
 def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None, fresh: bool = False,
                  on_start: Callable[[int, dict[str, int]], None] | None = None,
-                 on_row: Callable[[dict], None] | None = None) -> RunInfo:
-    from pebble import ProcessExpired, ProcessPool
-
+                 on_row: Callable[[dict], None] | None = None, backend: str = "local",
+                 backend_options: dict | None = None) -> RunInfo:
+    """Run the pending trials of ``resolved`` on ``backend`` (see :mod:`.backends`), commit
+    each row as it finishes, then write the results folder."""
     from waiter_cli.campaigns.registry import get_kind
+    from waiter_cli.runner.backends import make_backend
 
     out_dir = campaign_dir(out_root, resolved)
     prepare(out_dir, resolved, fresh)
@@ -97,26 +96,10 @@ def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None,
             finished = [r["status"] for r in store.rows() if r["trial"] < total]
             on_start(total, {s: finished.count(s) for s in ("pass", "fail", "error")})
         if pending:
-            n = max(1, min(workers or os.cpu_count() or 1, len(pending)))
-            import multiprocessing
-
-            ctx = multiprocessing.get_context("spawn")
-            timeout = resolved.campaign.trial_timeout_s
-            with ProcessPool(max_workers=n, max_tasks=1 if kind.fresh_process else 0, context=ctx,
-                             initializer=init_worker, initargs=(str(out_dir / "worker.log"),)) as pool:
-                futures = {pool.schedule(run_one, args=(resolved, i), timeout=timeout): i for i in pending}
-                for fut in as_completed(futures):
-                    i = futures[fut]
-                    artifacts = {}
-                    try:
-                        row, artifacts = fut.result()
-                    except FutureTimeout:
-                        row = error_row(i, resolved.campaign.seed, "timeout", f"trial exceeded {timeout:g} s")
-                    except ProcessExpired as exc:
-                        row = error_row(i, resolved.campaign.seed, "worker",
-                                        f"worker process died (exit code {exc.exitcode})")
-                    except Exception as exc:  # e.g. an unpicklable result
-                        row = error_row(i, resolved.campaign.seed, "worker", f"{type(exc).__name__}: {exc}")
+            options = {"workers": workers, "log_path": str(out_dir / "worker.log"),
+                       "fresh_process": kind.fresh_process, **(backend_options or {})}
+            with make_backend(backend, **options) as runner:
+                for i, row, artifacts in runner.run(resolved, pending):
                     if i < resolved.campaign.keep_artifacts:
                         save_artifacts(out_dir, i, artifacts)
                     store.add(row)
