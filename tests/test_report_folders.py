@@ -41,7 +41,9 @@ def test_report_from_tables_json_and_from_an_old_folder(tmp_path):
     _folder(tmp_path, "new", True)
     _folder(tmp_path, "old", False)
     text = write_report(tmp_path).read_text()
-    assert text.startswith("# waiter report\n\n## new\n\nkind `selftest`, profile `default`")
+    assert text.startswith("# waiter report\n\n2 campaign folders under ")
+    others = text.split("\n# Other campaigns\n")[1]  # selftest is no thesis table
+    assert others.startswith("\n## new\n\nkind `selftest`, profile `default`")
     assert "### Counts\n\nAll:\n\n| trials | pass |\n|---:|---:|\n| 2 | 1 |" in text
     assert "# new (selftest" not in text  # the folder's title is the section heading
     assert "**1 pass, 1 fail, 0 error** of 2 finished trials (2 planned)" in text
@@ -49,4 +51,5 @@ def test_report_from_tables_json_and_from_an_old_folder(tmp_path):
     assert "## old" in text and "[old/table.md](old/table.md)" in text and "| 2 |" not in text.split("## old")[1]
     page = (tmp_path / "report.html").read_text()
     assert "<h3>Counts</h3>" in page and '<a href="old/table.md">old/table.md</a>' in page
-    assert '<img src="new/plots/draws.png" alt="draws">' in page
+    assert '<img src="data:image/png;base64,iVBORw0KGgo=" alt="draws">' in page  # embedded: the page can be mailed
+    assert "No `provenance.json` in this folder" in text  # written by hand here, not by write_outputs

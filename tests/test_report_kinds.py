@@ -40,7 +40,7 @@ EXTRA = {  # the columns each kind's report reads, besides the base columns
                                 "lift_height_m": 0.05 if ok else NAN, "plan_s": 0.31, "plan_length_rad": 2.4},
     "navigation": _drive,
     "navigation_scenarios": lambda ok: {**_drive(ok), "configuration": "goal too close to the wall",
-                                        "expect": "refuse", "outcome": "refused" if ok else "collision",
+                                        "expected_outcome": "refuse", "outcome": "refused" if ok else "collision",
                                         "refusal_reason": "goal in the inflated zone" if ok else ""},
 }
 

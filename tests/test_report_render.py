@@ -66,20 +66,37 @@ def test_long_tables_become_longtables():
 def test_html_is_escaped_and_aligned():
     page = to_html(DOC, "t <1>")
     assert page.startswith("<!doctype html>") and "<title>t &lt;1&gt;</title>" in page
-    assert "<h1>demo (kind, profile default)</h1>" in page and "<caption>Runs per tray</caption>" in page
+    assert '<h1 id="demo-kind-profile-default">demo (kind, profile default)</h1>' in page
+    assert "<h2>Table 6 (simulated)</h2>" in page and "<caption>Runs per tray</caption>" in page
     assert '<th style="text-align:right">tests</th>' in page and '<td style="text-align:right">30</td>' in page
     assert "&lt;b&gt;raw&lt;/b&gt; a|b" in page and "<b>raw</b>" not in page
     assert "<code>cartesian_path</code>" in page and "<strong>ok</strong>" in page
-    assert '<a href="st/table.md">table.md</a>' in page and "<p>50% of #runs</p>" in page
+    assert '<a href="st/table.md">table.md</a>' in page and '<p class="note">50% of #runs</p>' in page
     assert '<img src="plots/variation.png" alt="variation">' in page and "<li>one item_a</li>" in page
+
+
+def test_html_folds_long_tables_and_embeds_images(tmp_path):
+    (tmp_path / "plots").mkdir()
+    (tmp_path / "plots" / "variation.png").write_bytes(b"\x89PNG\r\n\x1a\n")
+    trials = Table(["trial"], [[0], [1]], caption="Every trial:", fold=True)
+    page = to_html([*DOC, trials, Table(["t"], [[i] for i in range(LONG + 1)])], "t", base=tmp_path)
+    assert '<details><summary>Every trial (2 rows)</summary><div class="wide"><table><thead>' in page  # marked fold
+    assert f"<details><summary>table ({LONG + 1} rows)</summary>" in page  # longer than LONG
+    assert page.count("<details>") == 2 and "<caption>Runs per tray</caption>" in page  # the rest as is
+    assert '<img src="data:image/png;base64,iVBORw0KGgo=" alt="variation">' in page
+    assert "![variation](plots/variation.png)" in to_markdown([*DOC, trials])  # Markdown: as is
+    assert from_dict(to_dict([trials]))[0].fold is True
 
 
 def test_terminal_is_rich_with_the_same_cells():
     from rich.table import Table as RichTable
 
+    from waiter_cli.report.render import TerminalTable
+
     out = to_terminal(DOC)
     assert len(out) == len(DOC)
-    table = out[2]
+    assert isinstance(out[2], TerminalTable)
+    table = out[2].table()
     assert isinstance(table, RichTable) and table.row_count == 3
     assert [c.header.plain for c in table.columns] == TABLE.columns
     assert [c.justify for c in table.columns] == ["left", "right", "right", "left"]

@@ -1,33 +1,32 @@
-"""``waiter report DIR``: every campaign folder under DIR into one document, written as
-``report.md`` and ``report.html``."""
+"""``waiter report DIR``: every campaign folder under DIR (found by its campaign.yaml) into one
+document, written as ``report.md`` and a self-contained ``report.html`` (images embedded).
+
+The document opens with the overview against the thesis (:mod:`waiter_cli.report.overview`),
+then one section per thesis table in table order, each campaign with its tables, plots, a link
+to its trials.csv and its provenance, then "Other campaigns" (kinds that are no thesis table).
+"""
 
 from __future__ import annotations
 
-import json
+from datetime import datetime, timezone
 from pathlib import Path
 
-import yaml
-
 from waiter_cli.errors import UserError
-from waiter_cli.report.table import Block, Bullets, Heading, Image, Paragraph, from_dict
+from waiter_cli.report.folders import Campaign, find_campaigns
+from waiter_cli.report.table import MISSING, Block, Bullets, Heading, Image, Paragraph, Table, from_dict
 
 
-def campaign_folders(root: Path) -> list[Path]:
-    return sorted(p.parent for p in Path(root).glob("**/summary.json") if (p.parent / "campaign.yaml").exists())
-
-
-def campaign_tables(d: Path, rel: Path) -> list[Block]:
+def campaign_tables(c: Campaign) -> list[Block]:
     """The folder's tables from tables.json, without their title and one heading level down;
     for older results (no tables.json) a paragraph pointing to table.md."""
-    path = d / "tables.json"
-    if not path.exists():
-        if (d / "table.md").exists():
-            md = (rel / "table.md").as_posix()
+    if c.tables is None:
+        if (c.path / "table.md").exists():
+            md = (c.rel / "table.md").as_posix()
             return [Paragraph(f"No `tables.json` in this folder (written by an older waiter); "
                               f"its tables are in [{md}]({md}).")]
         return [Paragraph("No tables in this folder (neither `tables.json` nor `table.md`).")]
     out: list[Block] = []
-    for b in from_dict(json.loads(path.read_text())):
+    for b in from_dict(c.tables):
         if isinstance(b, Heading):
             if b.level <= 1:
                 continue
@@ -36,37 +35,94 @@ def campaign_tables(d: Path, rel: Path) -> list[Block]:
     return out
 
 
-def campaign_section(d: Path, rel: Path) -> list[Block]:
-    """One campaign: heading, provenance, counts, tables, failures and plots."""
-    resolved = yaml.safe_load((d / "campaign.yaml").read_text())
-    summary = json.loads((d / "summary.json").read_text())
-    c = resolved["campaign"]
+def _duration(s) -> str:
+    if not isinstance(s, (int, float)):
+        return MISSING
+    return f"{s:.1f} s" if s < 120 else f"{s / 60:.1f} min" if s < 7200 else f"{s / 3600:.1f} h"
+
+
+def _trials(n) -> str:
+    return f"{n} trial{'' if n == 1 else 's'}"
+
+
+def provenance_table(c: Campaign) -> Table:
+    """The run's provenance (provenance.json; what campaign.yaml tells for older folders)."""
+    p = c.provenance or {}
+    seeds = p.get("trial_seeds") or []
+    rows = [["waiter", p.get("waiter_version") or c.resolved.get("waiter_version") or MISSING],
+            ["git commit", p.get("git_commit") or MISSING],
+            *[[name, v or MISSING] for name, v in (p.get("packages") or {}).items()],
+            ["Python", p.get("python") or MISSING],
+            ["machine", f"{p['platform']}, {p.get('cpu_count')} CPUs" if p.get("platform") else MISSING],
+            ["date", p.get("date") or MISSING],
+            ["seed", f"{c.campaign.get('seed')} (trial i draws from SeedSequence([seed, i, stream]))"],
+            ["trial seeds", ", ".join(map(str, seeds)) or MISSING],
+            ["wall time", f"{_duration(p.get('wall_s_trials'))} summed over {_trials(p.get('trials'))}; "
+                          f"{_duration(p.get('elapsed_s'))} elapsed in the last run" if p else MISSING]]
+    notes = [] if c.provenance else ["No `provenance.json` in this folder (written by an older waiter)."]
+    return Table(["provenance", ""], rows, "Provenance:", align=["l", "l"], notes=notes, fold=True)
+
+
+def campaign_section(c: Campaign) -> list[Block]:
+    """One campaign: heading, what ran, counts, tables, failures, plots and provenance."""
+    rel = c.rel.as_posix()
+    scenario = (c.resolved.get("scenario") or {}).get("name", MISSING)
+    csv = f"[{rel}/trials.csv]({rel}/trials.csv)" if (c.path / "trials.csv").exists() else "no trials.csv"
     doc: list[Block] = [
-        Heading(c["name"], 2),
-        Paragraph(f"kind `{c['kind']}`, profile `{c['profile']}`, scenario `{resolved['scenario']['name']}`, "
-                  f"seed {c['seed']}, waiter {resolved.get('waiter_version', '?')}"),
-        Paragraph(f"**{summary['pass']} pass, {summary['fail']} fail, {summary['error']} error** "
-                  f"of {summary['finished']} finished trials ({summary['trials']} planned)"),
-        *campaign_tables(d, rel)]
-    if summary.get("failures"):
-        doc += [Paragraph("Failures:"), Bullets([f"{k} ({v})" for k, v in summary["failures"].items()])]
-    doc += [Image((rel / "plots" / png.name).as_posix(), png.stem) for png in sorted((d / "plots").glob("*.png"))]
+        Heading(c.name, 2),
+        Paragraph(f"kind `{c.kind}`, profile `{c.profile}`, scenario `{scenario}`, seed {c.campaign.get('seed')}, "
+                  f"waiter {c.resolved.get('waiter_version', '?')}; every trial: {csv}")]
+    s = c.summary
+    if s is None:
+        return doc + [Paragraph("No `summary.json`: the run has not finished (run the campaign again to resume it)."),
+                      provenance_table(c)]
+    tables = campaign_tables(c)
+    doc += [Paragraph(f"**{s['pass']} pass, {s['fail']} fail, {s['error']} error** "
+                      f"of {s['finished']} finished trials ({s['trials']} planned)"), *tables]
+    listed = any(isinstance(b, Paragraph) and b.text == "Failed trials:" for b in tables)
+    if s.get("failures") and not listed:  # the kind's own list of failed trials is enough
+        doc += [Paragraph("Failures:"), Bullets([f"{k} ({v})" for k, v in s["failures"].items()])]
+    doc += [Image(f"{rel}/plots/{png.name}", png.stem) for png in sorted((c.path / "plots").glob("*.png"))]
+    return doc + [provenance_table(c)]
+
+
+def report_document(root: Path, campaigns: list[Campaign]) -> list[Block]:
+    from waiter_cli.report.overview import THESIS_TABLES, ordered, overview
+
+    date = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    doc: list[Block] = [Heading("waiter report", 1),
+                        Paragraph(f"{len(campaigns)} campaign folder{'s' if len(campaigns) != 1 else ''} under "
+                                  f"`{Path(root).resolve()}`, reported {date}."),
+                        overview(campaigns)]
+    placed: set[int] = set()
+    for spec in THESIS_TABLES:
+        doc.append(Heading(spec.label, 1))
+        mine = ordered(spec, campaigns)
+        if not mine:
+            doc.append(Paragraph(f"Not run: no campaign of kind `{spec.kind}` under this folder."))
+        for c in mine:
+            placed.add(id(c))
+            doc += campaign_section(c)
+    others = [c for c in campaigns if id(c) not in placed]
+    if others:
+        doc.append(Heading("Other campaigns", 1))
+        for c in others:
+            doc += campaign_section(c)
     return doc
 
 
 def write_report(root: Path) -> Path:
+    """Write ``root/report.md`` and ``root/report.html``; returns the Markdown's path."""
     root = Path(root)
     if not root.is_dir():
         raise UserError(f"{root}: no such folder")
-    folders = campaign_folders(root)
-    if not folders:
-        raise UserError(f"{root}: no campaign results found (folders with summary.json and campaign.yaml)")
-    doc: list[Block] = [Heading("waiter report", 1)]
-    for d in folders:
-        doc += campaign_section(d, d.relative_to(root))
+    campaigns = find_campaigns(root)
+    if not campaigns:
+        raise UserError(f"{root}: no campaign results found (folders with a campaign.yaml)")
+    doc = report_document(root, campaigns)
     from waiter_cli.report.render import to_html, to_markdown
 
     out = root / "report.md"
     out.write_text(to_markdown(doc))
-    (root / "report.html").write_text(to_html(doc, f"waiter report: {root.resolve().name}"))
+    (root / "report.html").write_text(to_html(doc, f"waiter report: {root.resolve().name}", base=root))
     return out

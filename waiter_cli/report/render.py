@@ -2,18 +2,23 @@
 
 The LaTeX is a fragment to ``\\input`` into a paper (needs the ``booktabs`` and ``longtable``
 packages, and ``graphicx`` for images; tables of more than ``LONG`` rows are longtables);
-the HTML is a standalone page; the terminal form is a list of Rich renderables.
+the HTML is a standalone page (images embedded when a base folder is given, tables marked
+``fold`` or longer than ``LONG`` rows folded in ``<details>``, level-1 headings with GitHub-style ids);
+the terminal form is a list of Rich renderables whose long text cells become numbered notes.
 """
 
 from __future__ import annotations
 
+import base64
 import html
 import re
+from pathlib import Path
 from typing import Callable
 
 from waiter_cli.report.table import Block, Bullets, Heading, Image, Paragraph, Table
 
-LONG = 30  # tables with more rows become LaTeX longtables (they break across pages)
+LONG = 30  # tables with more rows become LaTeX longtables (they break across pages) and fold in HTML
+LONG_CELL = 32  # text cells longer than this become numbered notes in the terminal
 _ALIGN_NAMES = {"l": "left", "r": "right", "c": "center"}
 
 _SPAN = re.compile(r"(`[^`]*`|\*\*[^*]+\*\*|\[[^\]]*\]\([^)\s]*\))")
@@ -44,6 +49,13 @@ def _inline(text: str, plain: Callable[[str], str], wrap: dict[str, Callable[[st
 
 def _caption(text: str) -> str:
     return text.strip().rstrip(":").rstrip()
+
+
+def slug(text: str) -> str:
+    """A heading's anchor as GitHub makes it: the plain text lower-cased, punctuation dropped,
+    spaces as hyphens ("Table 5: perception" -> "table-5-perception")."""
+    plain = "".join(t for _, t, _ in spans(text)).lower()
+    return re.sub(r"[^\w\- ]", "", plain).replace(" ", "-")
 
 
 # ---- Markdown -------------------------------------------------------------------------
@@ -137,10 +149,17 @@ def to_latex(blocks: list[Block]) -> str:
 # ---- HTML -----------------------------------------------------------------------------
 _HTML_WRAP = {"code": lambda t, h: f"<code>{t}</code>", "bold": lambda t, h: f"<strong>{t}</strong>",
               "link": lambda t, h: f"<a href=\"{h}\">{t}</a>"}
-_CSS = ("body{font-family:system-ui,sans-serif;max-width:70em;margin:2em auto;padding:0 1em;color:#222}"
-        "table{border-collapse:collapse;margin:1em 0;font-size:90%}"
-        "th,td{border:1px solid #ccc;padding:.25em .6em}th{background:#f2f2f2}"
-        "img{max-width:100%}code{background:#f4f4f4;padding:0 .2em}")
+_CSS = ("body{font-family:system-ui,sans-serif;max-width:90em;margin:1.5em auto;padding:0 1em;color:#222;"
+        "line-height:1.4}h1{border-bottom:2px solid #ddd;padding-bottom:.2em;margin-top:1.6em}"
+        "h2{margin-top:1.4em}table{border-collapse:collapse;margin:.6em 0;font-size:88%}"
+        "caption{text-align:left;font-weight:600;padding:.3em 0}"
+        "th,td{border:1px solid #ccc;padding:.2em .5em;vertical-align:top}th{background:#f2f2f2}"
+        "tbody tr:nth-child(even){background:#fafafa}td{font-variant-numeric:tabular-nums}"
+        "td[style*=right]{white-space:nowrap}.wide{overflow-x:auto;max-width:100%}"
+        "details{margin:.6em 0}summary{cursor:pointer;color:#245;font-weight:600}"
+        "p.note{font-size:85%;color:#555;margin:.2em 0;max-width:70em}"
+        "figure{margin:1em 0}img{max-width:100%;max-height:720px}figcaption{font-size:85%;color:#555}"
+        "code{background:#f4f4f4;padding:0 .2em}")
 
 
 def _html_inline(text: str) -> str:
@@ -149,27 +168,49 @@ def _html_inline(text: str) -> str:
 
 def _html_table(t: Table) -> list[str]:
     align = [_ALIGN_NAMES[a] for a in t.alignment()]
-    cap = f"<caption>{_html_inline(_caption(t.caption))}</caption>" if t.caption else ""
+    folded = t.fold or len(t.rows) > LONG
+    cap = f"<caption>{_html_inline(_caption(t.caption))}</caption>" if t.caption and not folded else ""
     head = "".join(f"<th style=\"text-align:{a}\">{_html_inline(c)}</th>" for c, a in zip(t.columns, align))
     body = "".join("<tr>" + "".join(f"<td style=\"text-align:{a}\">{_html_inline(c)}</td>" for c, a in zip(r, align))
                    + "</tr>" for r in t.text_rows())
-    return [f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"] + \
-        [f"<p>{_html_inline(n)}</p>" for n in t.notes]
+    table = f"<div class=\"wide\"><table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>"
+    if folded:
+        n = len(t.rows)
+        summary = _html_inline(_caption(t.caption) or "table")
+        table = f"<details><summary>{summary} ({n} row{'s' if n != 1 else ''})</summary>{table}</details>"
+    return [table] + [f"<p class=\"note\">{_html_inline(n)}</p>" for n in t.notes]
 
 
-def to_html(blocks: list[Block], title: str = "waiter report") -> str:
+_MIME = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".svg": "image/svg+xml",
+         ".gif": "image/gif"}
+
+
+def _img_src(src: str, base: Path | None) -> str:
+    """``src`` as a data URI of the file under ``base`` (so the page can be mailed), else as is."""
+    if base is None or re.match(r"^[a-z]+:", src):
+        return src
+    p = Path(base) / src
+    mime = _MIME.get(p.suffix.lower())
+    if mime is None or not p.is_file():
+        return src
+    return f"data:{mime};base64,{base64.b64encode(p.read_bytes()).decode('ascii')}"
+
+
+def to_html(blocks: list[Block], title: str = "waiter report", base: Path | None = None) -> str:
+    """A standalone page; with ``base``, images (paths relative to it) are embedded as data URIs."""
     out = ["<!doctype html>", "<html><head><meta charset=\"utf-8\">", f"<title>{html.escape(title)}</title>",
            f"<style>{_CSS}</style></head><body>"]
     for b in blocks:
         if isinstance(b, Heading):
             n = min(max(1, b.level), 6)
-            out.append(f"<h{n}>{_html_inline(b.text)}</h{n}>")
+            anchor = f" id=\"{html.escape(slug(b.text))}\"" if n == 1 else ""  # the sections the overview links to
+            out.append(f"<h{n}{anchor}>{_html_inline(b.text)}</h{n}>")
         elif isinstance(b, Paragraph):
             out.append(f"<p>{_html_inline(b.text)}</p>")
         elif isinstance(b, Bullets):
             out.append("<ul>" + "".join(f"<li>{_html_inline(it)}</li>" for it in b.items) + "</ul>")
         elif isinstance(b, Image):
-            out.append(f"<figure><img src=\"{html.escape(b.src)}\" alt=\"{html.escape(b.alt)}\">"
+            out.append(f"<figure><img src=\"{html.escape(_img_src(b.src, base))}\" alt=\"{html.escape(b.alt)}\">"
                        f"<figcaption>{_html_inline(b.alt)}</figcaption></figure>")
         elif isinstance(b, Table):
             out += _html_table(b)
@@ -190,9 +231,64 @@ def _rich_text(text: str, style: str = ""):
     return out
 
 
+def terminal_cells(t: Table, limit: int = LONG_CELL) -> tuple[list[list[str]], list[str]]:
+    """The cells for a narrow terminal: a text cell longer than ``limit`` characters is shown as
+    ``[i]`` and its text becomes note ``[i] ...`` (one note per distinct text); returns the rows
+    and the notes (the numbered ones first, then the table's own)."""
+    numbered: dict[str, int] = {}
+    rows = []
+    for raw, shown in zip(t.rows, t.text_rows()):
+        row = []
+        for i, text in enumerate(shown):
+            if i < len(raw) and isinstance(raw[i], str) and len(text) > limit:
+                text = f"[{numbered.setdefault(text, len(numbered) + 1)}]"
+            row.append(text)
+        rows.append(row)
+    return rows, [f"[{i}] {text}" for text, i in numbered.items()] + list(t.notes)
+
+
+class TerminalTable:
+    """A table for the terminal: boxed when it fits the console, else compact (no vertical
+    rules), else compact with the columns whose cells have no spaces as narrow as their longest
+    header word or cell, so the width goes to the text columns; then its notes (see
+    :func:`terminal_cells`)."""
+
+    def __init__(self, block: Table):
+        self.block = block
+        self.rows, self.notes = terminal_cells(block)
+
+    def table(self, compact: bool = False, narrow: bool = False):
+        from rich import box
+        from rich.table import Table as RichTable
+
+        b = self.block
+        style = dict(box=box.SIMPLE_HEAD, padding=(0, 0)) if compact else {}
+        t = RichTable(title=_rich_text(b.caption) if b.caption else None, title_justify="left", **style)
+        for i, (c, a) in enumerate(zip(b.columns, b.alignment())):
+            cells = [r[i] for r in self.rows]
+            fixed = narrow and not any(" " in x for x in cells)
+            width = max([len(w) for w in c.split()] + [len(x) for x in cells] + [1]) if fixed else None
+            t.add_column(_rich_text(c), justify=_ALIGN_NAMES[a], max_width=width)
+        for r in self.rows:
+            t.add_row(*(_rich_text(c) for c in r))
+        return t
+
+    def __rich_console__(self, console, options):
+        from rich.measure import Measurement
+        from rich.text import Text
+
+        for compact, narrow in ((False, False), (True, False), (True, True)):
+            t = self.table(compact, narrow)
+            if Measurement.get(console, options.update_width(10_000), t).maximum <= options.max_width:
+                break  # its natural width fits
+        yield t
+        if self.notes:
+            yield Text("\n").join(_rich_text(n) for n in self.notes)
+
+
 def to_terminal(blocks: list[Block]) -> list:
-    """One Rich renderable per block (text is never read as Rich markup)."""
-    from rich.table import Table as RichTable
+    """One Rich renderable per block (text is never read as Rich markup); a table is a
+    :class:`TerminalTable`, readable at 80 columns: long text cells become numbered notes."""
     from rich.text import Text
 
     out = []
@@ -206,12 +302,5 @@ def to_terminal(blocks: list[Block]) -> list:
         elif isinstance(b, Image):
             out.append(_rich_text(f"[image {b.alt}: {b.src}]", "dim"))
         elif isinstance(b, Table):
-            notes = Text("\n").join(_rich_text(n) for n in b.notes) if b.notes else None
-            t = RichTable(title=_rich_text(b.caption) if b.caption else None, title_justify="left",
-                          caption=notes, caption_justify="left")
-            for c, a in zip(b.columns, b.alignment()):
-                t.add_column(_rich_text(c), justify=_ALIGN_NAMES[a])
-            for r in b.text_rows():
-                t.add_row(*(_rich_text(c) for c in r))
-            out.append(t)
+            out.append(TerminalTable(b))
     return out

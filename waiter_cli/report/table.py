@@ -42,7 +42,8 @@ class Image:
 class Table:
     """``align``: "l"/"r"/"c" per column (default: a column with any text left, else right;
     None is a missing number); ``digits``: decimal places per column for float cells (None:
-    as is); ``notes`` follow the table."""
+    as is); ``notes`` follow the table; ``fold``: a long table (e.g. one row per trial) shown
+    folded where the format can (``<details>`` in HTML; as is in Markdown and LaTeX)."""
 
     columns: list[str]
     rows: list[list[Cell]]
@@ -50,6 +51,7 @@ class Table:
     align: list[str] | None = None
     notes: list[str] = field(default_factory=list)
     digits: list[int | None] | None = None
+    fold: bool = False
 
     def alignment(self) -> list[str]:
         if self.align is not None:

@@ -92,7 +92,7 @@ def manipulation_tables(rows: list[dict], resolved: dict) -> list[Block]:
                   align=["l"] + ["r"] * 5, digits=[None, None, 3, 3, 3, None]),
             Heading("Trials", 2),
             Table(["trial", "configuration", "status", "failure stage", "failure reason", "max tilt deg", "lift mm",
-                   "plan s", "path rad"], trials, digits=[None] * 5 + [2, 1, 3, 2])]
+                   "plan s", "path rad"], trials, "Every trial:", digits=[None] * 5 + [2, 1, 3, 2], fold=True)]
 
 
 def manipulation_summary(rows: list[dict]) -> dict:

@@ -32,7 +32,8 @@ def table7(rows: list[dict], resolved: dict) -> list[Block]:
              r["status"]] for r in rows]
     caption = (f"Repeatability of one goal, achieved pose from the simulator's ground truth (thesis Table 7; "
                f"profile {_profile(resolved)}):")
-    return [Table(head, body, caption, digits=[None] + [4] * len(T7_COLUMNS) + [1, 4, 1, 2, None, None]),
+    return [Table(head, body, caption, digits=[None] + [4] * len(T7_COLUMNS) + [1, 4, 1, 2, None, None],
+                  fold=True),
             table7_paragraph(rows), *failed_trials(rows)]
 
 
@@ -102,15 +103,16 @@ def table8_configurations(rows: list[dict], resolved: dict) -> Table:
     body = []
     for name, c in table8_summary(rows).items():
         t = thesis.get(name)
-        body.append([name, c["tests"], c["reached"], c["refused"], c["failed"], c["as_expected"], c["collisions"],
-                     "; ".join(f"{n}x {k}" for k, n in c["reasons"].items()) or None,
-                     f"{t['pass']}/{t['fail']}" if t else None])
-    return Table(["configuration", "tests", "goal reached", "refused by the planner", "failed", "as expected",
-                  "collisions", "failure stage: reason", "thesis pass/fail"], body,
+        body.append([name, c["tests"], c["reached"], c["refused"], c["collisions"], c["as_expected"],
+                     f"{t['pass']}/{t['fail']}" if t else None,
+                     "; ".join(f"{n}x {k}" for k, n in c["reasons"].items()) or None])
+    return Table(["configuration", "tests", "reached", "refused", "collisions", "as expected", "thesis pass/fail",
+                  "failure stage: reason"], body,
                  f"Navigation test configurations (thesis Table 8; profile {_profile(resolved)}):",
-                 ["l"] + ["r"] * 6 + ["l", "l"],
+                 ["l"] + ["r"] * 6 + ["l"],
                  ["'as expected': the goal reached without contact, or (goal too close to the wall) the goal "
-                  "refused by the global planner because it lies in the inflated zone, as the thesis requires."])
+                  "refused by the global planner because it lies in the inflated zone, as the thesis requires "
+                  "(the thesis lists that as 0 pass / 5 fail). 'refused': refused by the global planner."])
 
 
 def table8(rows: list[dict], resolved: dict) -> list[Block]:
@@ -120,7 +122,8 @@ def table8(rows: list[dict], resolved: dict) -> list[Block]:
              r["failure_reason"] or r.get("refusal_reason", "")] for r in rows]
     trials = Table(["trial", "configuration", "outcome", "status", "collisions", "pos_error_mm", "nav_time_s",
                     "max_speed", "failure_stage", "failure_reason"], body,
-                   align=["r", "l", "l", "l", "r", "r", "r", "r", "l", "l"], digits=[None] * 5 + [1, 1, 2, None, None])
+                   "Every trial:", align=["r", "l", "l", "l", "r", "r", "r", "r", "l", "l"],
+                   digits=[None] * 5 + [1, 1, 2, None, None], fold=True)
     return [table8_configurations(rows, resolved), trials]
 
 

@@ -38,7 +38,7 @@ def perception_tables(rows: list[dict], resolved: dict) -> list[Block]:
     body = [[r["trial"] + 1, *(num(r.get(c)) for c in TABLE5_COLUMNS), num(r.get("left_err_3d_mm")),
              num(r.get("right_err_3d_mm")), r["status"]] for r in rows]
     doc: list[Block] = [Table(header, body, "Handle positions in base_footprint (m), as in the thesis's Table 5:",
-                              digits=[None] + [4] * len(TABLE5_COLUMNS) + [1, 1, None]),
+                              digits=[None] + [4] * len(TABLE5_COLUMNS) + [1, 1, None], fold=True),
                         error_summary(rows)]
     if resolved["campaign"]["profile"] == "thesis":
         from waiter_cli.thesis import table

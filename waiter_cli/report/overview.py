@@ -1,0 +1,196 @@
+"""The report's overview: one group of rows per thesis table (5 perception, 6 manipulation,
+7 navigation repeatability, 8 navigation scenarios, 9 integration), the thesis's figure beside
+waiter's under its default profile and under the thesis's profile, each with a 95 % interval
+and a verdict against the thesis (see :mod:`waiter_cli.report.stats`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Union
+
+import numpy as np
+
+from waiter_cli.report.folders import Campaign
+from waiter_cli.report.stats import (BOOT_RESAMPLES, BOOT_SEED, Verdict, fisher_verdict, finite, mean_text,
+                                     rate_text, welch_verdict)
+from waiter_cli.report.table import Table
+
+Counts = tuple  # (k, n)
+Value = Union[Counts, np.ndarray]
+NOT_RUN = "not run"
+# Table 8: the thesis lists this configuration as 0 pass / 5 fail, the failure being the required
+# refusal; waiter's pass is that refusal, so the thesis's "as expected" count is its fail count.
+EXPECTED_REFUSAL = {"goal too close to the wall"}
+
+
+@dataclass
+class Measure:
+    """One overview row: ``thesis`` is (k, n) for a pass rate or the per-trial values for an
+    error (lower is better); ``ours(campaign)`` gives the same from a campaign folder."""
+
+    label: str
+    thesis: Value
+    ours: Callable[[Campaign], Value]
+
+    @property
+    def is_rate(self) -> bool:
+        return isinstance(self.thesis, tuple)
+
+    def text(self, v: Value, trials: int | None = None) -> str:
+        """A rate as k/n with its interval; values as mean ± sd with theirs (n when fewer than ``trials``)."""
+        return rate_text(*v) if self.is_rate else mean_text(v, trials=trials)
+
+    def verdict(self, v: Value) -> Verdict:
+        return fisher_verdict(*v, *self.thesis) if self.is_rate else welch_verdict(v, self.thesis)
+
+
+@dataclass(frozen=True)
+class ThesisTable:
+    number: int
+    title: str
+    kind: str
+    profiles: tuple[str, str]  # waiter's default profile, the thesis's
+    measures: Callable[[], list[Measure]]
+
+    @property
+    def label(self) -> str:
+        return f"Table {self.number}: {self.title}"
+
+    @property
+    def anchor(self) -> str:
+        from waiter_cli.report.render import slug
+
+        return slug(self.label)
+
+
+def _rows(c: Campaign, where=None) -> list[dict]:
+    return [r for r in c.rows if where is None or where(r)]
+
+
+def passed(where=None) -> Callable[[Campaign], Counts]:
+    def count(c: Campaign) -> Counts:
+        rs = _rows(c, where)
+        return sum(r.get("status") == "pass" for r in rs), len(rs)
+    return count
+
+
+def values(key: str, where=None) -> Callable[[Campaign], np.ndarray]:
+    return lambda c: finite(r.get(key) for r in _rows(c, where))
+
+
+def _thesis(name: str) -> list[dict]:
+    from waiter_cli.thesis import table
+
+    return table(name)
+
+
+def _t5() -> list[Measure]:
+    t5 = _thesis("table5_perception")
+
+    def err(side: str) -> np.ndarray:
+        return np.array([1000 * np.sqrt(sum((float(r[f"{side}_computed_{a}"]) - float(r[f"{side}_actual_{a}"])) ** 2
+                                            for a in "xyz")) for r in t5])
+
+    def found(c: Campaign) -> Counts:
+        ok = [len(finite([r.get("left_err_3d_mm"), r.get("right_err_3d_mm")])) == 2 for r in c.rows]
+        return sum(ok), len(ok)
+
+    return [Measure("both handles found", (len(t5), len(t5)), found),
+            Measure("left handle 3D error (mm)", err("left"), values("left_err_3d_mm")),
+            Measure("right handle 3D error (mm)", err("right"), values("right_err_3d_mm"))]
+
+
+def _t6() -> list[Measure]:
+    confs: dict[str, Counts] = {}
+    for r in _thesis("table6_manipulation"):
+        confs.setdefault(r["configuration"], (int(r["pass"]), int(r["tests"])))
+    total = (sum(k for k, _ in confs.values()), sum(n for _, n in confs.values()))
+    return [Measure("pass, all trays", total, passed())] + \
+        [Measure(f"pass, {name}", kn, passed(lambda r, name=name: r.get("configuration") == name))
+         for name, kn in confs.items()]
+
+
+def _t7() -> list[Measure]:
+    t7 = _thesis("table7_navigation_repeatability")
+    err = np.array([1000 * np.hypot(float(r["achieved_x"]) - float(r["goal_x"]),
+                                    float(r["achieved_y"]) - float(r["goal_y"])) for r in t7])
+    reached = (lambda r: str(r.get("reached")).lower() in ("true", "1"))
+    return [Measure("pass (goal reached)", (len(t7), len(t7)), passed()),
+            Measure("position error (mm)", err, values("pos_error_mm", reached))]
+
+
+def _t8() -> list[Measure]:
+    confs = [(r["configuration"], (int(r["fail"] if r["configuration"] in EXPECTED_REFUSAL else r["pass"]),
+                                   int(r["tests"]))) for r in _thesis("table8_navigation_scenarios")]
+    total = (sum(k for _, (k, _) in confs), sum(n for _, (_, n) in confs))
+    return [Measure("as expected, all", total, passed())] + \
+        [Measure(name, kn, passed(lambda r, name=name: r.get("configuration") == name)) for name, kn in confs]
+
+
+def _t9() -> list[Measure]:
+    t9 = _thesis("table9_integration")
+    return [Measure("pass", (int(t9[0]["pass"]), int(t9[0]["tests"])), passed())]
+
+
+THESIS_TABLES = (
+    ThesisTable(5, "perception", "perception", ("default", "thesis"), _t5),
+    ThesisTable(6, "manipulation", "manipulation", ("default", "thesis"), _t6),
+    ThesisTable(7, "navigation repeatability", "navigation", ("safe", "fast"), _t7),
+    ThesisTable(8, "navigation scenarios", "navigation_scenarios", ("safe", "fast"), _t8),
+    ThesisTable(9, "integration", "integration", ("default", "thesis"), _t9),
+)
+
+
+def _base_name(c: Campaign) -> str:
+    return c.name[: -len(c.profile) - 1] if c.name.endswith(f"-{c.profile}") else c.name
+
+
+def ordered(spec: ThesisTable, campaigns: list[Campaign]) -> list[Campaign]:
+    """The table's campaigns (its kind): default profile, then the thesis's, then others; within a
+    profile the campaign named after the kind (e.g. ``perception``, ``perception-thesis``) first."""
+    mine = [c for c in campaigns if c.kind == spec.kind]
+    rank = {p: i for i, p in enumerate(spec.profiles)}
+    return sorted(mine, key=lambda c: (rank.get(c.profile, len(rank)), c.profile, _base_name(c) != spec.kind,
+                                       c.name))
+
+
+def chosen(spec: ThesisTable, campaigns: list[Campaign], profile: str) -> Campaign | None:
+    """The campaign compared in the overview for ``profile`` (the first of :func:`ordered`)."""
+    return next((c for c in ordered(spec, campaigns) if c.profile == profile), None)
+
+
+NOTES = [
+    "k/n = pass rate [95 % Wilson interval, %]; errors: mean ± sd [95 % bootstrap interval of the mean, "
+    f"{BOOT_RESAMPLES} resamples, seed {BOOT_SEED}], n = the trials with a value when not all have one.",
+    "Verdict against the thesis at 95 % (two-sided): pass rates by Fisher's exact test on the pass/fail counts; "
+    "errors (Tables 5 and 7) by Welch's t-test against the thesis's per-trial errors, recomputed from its "
+    "published rows (lower is better). \"no difference\" means not distinguishable at 95 %, not equal.",
+    "Profiles: Tables 5, 6 and 9 `default` (waiter's method) and `thesis` (the thesis's method); "
+    "Tables 7 and 8 `safe` (0.35 m/s) and `fast` (the thesis's 1.85 m/s).",
+    "Table 8: the thesis lists \"goal too close to the wall\" as 0 pass / 5 fail, the refusal being the "
+    "required behaviour; it is counted here as 5/5 as expected, as waiter's pass is that refusal.",
+]
+
+
+def overview(campaigns: list[Campaign]) -> Table:
+    """The overview table over every thesis table, in table order."""
+    rows: list[list] = []
+    used: list[str] = []
+    for spec in THESIS_TABLES:
+        picks = [chosen(spec, campaigns, p) for p in spec.profiles]
+        used += [f"`{c.rel.as_posix()}` ({c.profile})" for c in picks if c is not None]
+        for i, m in enumerate(spec.measures()):
+            cells: list = [f"[{spec.label}](#{spec.anchor})" if i == 0 else "", m.label,
+                           m.text(m.thesis, len(m.thesis))]
+            for profile, c in zip(spec.profiles, picks):
+                if c is None:
+                    cells += [NOT_RUN if i == 0 else "", ""]
+                    continue
+                v = m.ours(c)
+                cells += [m.text(v, len(c.rows)), m.verdict(v).text()]
+            rows.append(cells)
+    notes = NOTES + [f"Compared: {', '.join(used)}." if used else "No thesis table was run."]
+    return Table(["thesis table", "measure", "thesis", "waiter, default profile", "vs thesis",
+                  "waiter, thesis profile", "vs thesis"], rows,
+                 "Overview: waiter against the thesis, default profile (`default` / `safe`) and the thesis's "
+                 "(`thesis` / `fast`):", align=["l", "l", "r", "r", "l", "r", "l"], notes=notes)
