@@ -15,6 +15,18 @@ from waiter_cli.errors import UserError
 from waiter_cli.paths import data_dirs
 
 
+def _is_file(p: Path) -> bool:
+    try:
+        return p.is_file()
+    except OSError:  # e.g. a name too long for the file system: no such file
+        return False
+
+
+def shown(ref: str) -> str:
+    """``ref`` for a one-line message: as written, or quoted when it holds a newline etc."""
+    return ref if ref.isprintable() else repr(ref)
+
+
 def find_file(ref: str, folder: str, what: str, relative_to: Path | None = None) -> Path:
     """A path as given, or NAME / NAME.yaml looked up in ``folder`` (cwd first, then the repo)."""
     cand = Path(ref)
@@ -22,16 +34,16 @@ def find_file(ref: str, folder: str, what: str, relative_to: Path | None = None)
     if relative_to is not None and not cand.is_absolute():
         tries.append(relative_to / cand)
     for t in tries:
-        if t.is_file():
+        if _is_file(t):
             return t
     if len(cand.parts) == 1:
         stem = cand.stem if cand.suffix in (".yaml", ".yml") else ref
         for d in data_dirs(folder):
             for name in (f"{stem}.yaml", f"{stem}.yml"):
-                if (d / name).is_file():
+                if _is_file(d / name):
                     return d / name
     known = ", ".join(available(folder)) or "none"
-    raise UserError(f"{ref}: no such {what} (a path, or a name in {folder}/: {known})")
+    raise UserError(f"{shown(ref)}: no such {what} (a path, or a name in {folder}/: {known})")
 
 
 def available(folder: str) -> list[str]:

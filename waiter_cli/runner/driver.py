@@ -3,7 +3,8 @@ then write the complete results folder (trials.csv, summary.json, tables, plots)
 
 The runner owns the folder: ``run_campaign`` called from Python leaves the same files as
 ``waiter run campaign``; the CLI only prints. A killed campaign keeps every committed trial; re-running the same command resumes and
-skips them. A changed campaign (different fingerprint) is refused unless ``fresh``.
+skips them. A changed campaign (different fingerprint) is refused unless ``fresh``. SIGINT
+and SIGTERM stop a campaign within a second or two, keeping every row (see :mod:`.interrupts`).
 """
 
 from __future__ import annotations
@@ -18,12 +19,13 @@ import numpy as np
 import yaml
 
 from waiter_cli.config.resolved import Resolved
-from waiter_cli.errors import UserError
+from waiter_cli.errors import Interrupted, UserError
+from waiter_cli.runner.interrupts import Stop, StopOnSignal
 from waiter_cli.runner.store import ResultsStore
 from waiter_cli.runner.outputs import write_outputs
 
 OUTPUTS = ("trials.db", "trials.db-wal", "trials.db-shm", "trials.csv", "summary.json", "table.md", "table.tex",
-           "tables.json", "campaign.yaml", "plots", "artifacts", "worker.log")
+           "tables.json", "provenance.json", "campaign.yaml", "plots", "artifacts", "worker.log")
 
 
 @dataclass
@@ -80,7 +82,11 @@ def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None,
                  on_row: Callable[[dict], None] | None = None, backend: str = "local",
                  backend_options: dict | None = None) -> RunInfo:
     """Run the pending trials of ``resolved`` on ``backend`` (see :mod:`.backends`), commit
-    each row as it finishes, then write the results folder."""
+    each row as it finishes, then write the results folder.
+
+    The first SIGINT or SIGTERM stops the backend (running trials are terminated), keeps
+    every committed row, writes the folder for the rows so far and raises
+    :class:`~waiter_cli.errors.Interrupted`; running the same campaign again resumes."""
     from waiter_cli.campaigns.registry import get_kind
     from waiter_cli.runner.backends import make_backend
 
@@ -88,25 +94,43 @@ def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None,
     prepare(out_dir, resolved, fresh)
     kind = get_kind(resolved.campaign.kind)
     total = resolved.campaign.trials
-    store = ResultsStore(out_dir / "trials.db")
+    with StopOnSignal() as stop:
+        with ResultsStore(out_dir / "trials.db") as store:
+            done = store.done()
+            pending = [i for i in range(total) if i not in done]
+            if on_start:
+                finished = [r["status"] for r in store.rows() if r["trial"] < total]
+                on_start(total, {s: finished.count(s) for s in ("pass", "fail", "error")})
+            if pending:
+                options = {"workers": workers, "log_path": str(out_dir / "worker.log"),
+                           "fresh_process": kind.fresh_process, **(backend_options or {})}
+                _run_pending(make_backend(backend, **options), resolved, pending, out_dir, store, on_row, stop)
+            rows = [r for r in store.rows() if r["trial"] < total]
+        summary = write_outputs(out_dir, resolved.as_dict(), rows, total)  # after an interrupt too
+    if stop.stopped:
+        raise Interrupted(stop.signum, len(rows), total)
+    return RunInfo(out_dir, total, total - len(pending), rows, summary)
+
+
+def _run_pending(runner, resolved: Resolved, pending: list[int], out_dir: Path, store: ResultsStore,
+                 on_row: Callable[[dict], None] | None, stop: StopOnSignal) -> None:
+    """Commit each finished trial until the backend is done or a signal stops it. Signals
+    raise only while armed (waiting for the backend); a commit is held, never cut."""
+    finished = runner.run(resolved, pending)
     try:
-        done = store.done()
-        pending = [i for i in range(total) if i not in done]
-        if on_start:
-            finished = [r["status"] for r in store.rows() if r["trial"] < total]
-            on_start(total, {s: finished.count(s) for s in ("pass", "fail", "error")})
-        if pending:
-            options = {"workers": workers, "log_path": str(out_dir / "worker.log"),
-                       "fresh_process": kind.fresh_process, **(backend_options or {})}
-            with make_backend(backend, **options) as runner:
-                for i, row, artifacts in runner.run(resolved, pending):
+        try:
+            stop.arm()
+            for i, row, artifacts in finished:
+                with stop.held():
                     if i < resolved.campaign.keep_artifacts:
                         save_artifacts(out_dir, i, artifacts)
                     store.add(row)
-                    if on_row:
-                        on_row(row)
-        rows = [r for r in store.rows() if r["trial"] < total]
+                if on_row:
+                    on_row(row)
+        finally:
+            stop.disarm()
+    except Stop:
+        pass  # the caller sees stop.signum
     finally:
-        store.close()
-    summary = write_outputs(out_dir, resolved.as_dict(), rows, total)
-    return RunInfo(out_dir, total, total - len(pending), rows, summary)
+        getattr(finished, "close", lambda: None)()  # a generator: run its cleanup now
+        runner.close()  # stops whatever still runs (terminates it after an interrupt or an error)

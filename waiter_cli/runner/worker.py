@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import sys
 import time
 import traceback
@@ -15,7 +16,17 @@ BASE_COLUMNS = ("trial", "seed", "status", "failure_stage", "failure_reason", "w
 
 def init_worker(log_path: str | None) -> None:
     """Pool initializer: send the C libraries' prints (PyBullet, OMPL) to a log file, at the
-    file-descriptor level, so they never tear the driver's progress bar."""
+    file-descriptor level, so they never tear the driver's progress bar.
+
+    Signals: the terminal's Ctrl-C reaches every process of the foreground group, but only
+    the driver decides to stop, so a worker ignores SIGINT. SIGTERM (how the pool stops a
+    worker: an interrupt, a trial timeout) kills at once, even inside a long C call (OMPL,
+    PyBullet); a worker holds nothing that needs cleaning up (the driver owns the pool's
+    semaphores and commits the rows)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if hasattr(signal, "pthread_sigmask"):  # born with SIGINT blocked (interrupts.sigint_blocked)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     target = log_path or os.devnull
     fd = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
     sys.stdout.flush()

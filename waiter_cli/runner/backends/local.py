@@ -3,6 +3,11 @@
 Spawned processes (fresh interpreter, fresh PyBullet), one trial per process when the kind
 asks for it (``fresh_process``: OMPL's global RNG), a per-trial timeout, and a worker that
 dies (segfault, SIGKILL) costs only its own trial, which becomes an ``error`` row.
+
+Interrupts: the workers are born with SIGINT blocked and then ignore it (only the driver
+decides); ``run`` waits in short polls, so the driver's signal handler runs at once; and
+``close`` stops the pool (``pool.stop()``: running trials are terminated, queued ones never
+start) instead of waiting for the queue, then joins every worker.
 """
 
 from __future__ import annotations
@@ -13,7 +18,10 @@ from concurrent.futures import TimeoutError as FutureTimeout
 from concurrent.futures import as_completed
 
 from waiter_cli.config.resolved import Resolved
+from waiter_cli.runner.interrupts import sigint_blocked
 from waiter_cli.runner.worker import error_row, init_worker, run_one
+
+POLL_S = 0.2  # the longest the main thread waits without returning to Python
 
 
 class LocalBackend:
@@ -34,15 +42,26 @@ class LocalBackend:
         n = max(1, min(self.workers, len(trials)))
         timeout = resolved.campaign.trial_timeout_s
         seed = resolved.campaign.seed
-        self.pool = ProcessPool(max_workers=n, max_tasks=1 if self.fresh_process else 0,
-                                context=multiprocessing.get_context("spawn"),
-                                initializer=init_worker, initargs=(self.log_path,))
-        futures = {self.pool.schedule(run_one, args=(resolved, i), timeout=timeout): i for i in trials}
-        for fut in as_completed(futures):
-            i = futures[fut]
+        if os.name == "posix":  # started now: starting it later would unblock SIGINT again
+            from multiprocessing import resource_tracker
+
+            resource_tracker.ensure_running()
+        with sigint_blocked():  # the pool's threads and every worker they start inherit it
+            self.pool = ProcessPool(max_workers=n, max_tasks=1 if self.fresh_process else 0,
+                                    context=multiprocessing.get_context("spawn"),
+                                    initializer=init_worker, initargs=(self.log_path,))
+            futures = {self.pool.schedule(run_one, args=(resolved, i), timeout=timeout): i for i in trials}
+        pending = set(futures)
+        while pending:
+            try:
+                finished = next(as_completed(pending, timeout=POLL_S))
+            except FutureTimeout:
+                continue  # nothing finished yet: back in Python, where a signal handler can run
+            pending.discard(finished)
+            i = futures[finished]
             artifacts = {}
             try:
-                row, artifacts = fut.result()
+                row, artifacts = finished.result()
             except FutureTimeout:
                 row = error_row(i, seed, "timeout", f"trial exceeded {timeout:g} s")
             except ProcessExpired as exc:
@@ -50,18 +69,18 @@ class LocalBackend:
             except Exception as exc:  # e.g. an unpicklable result
                 row = error_row(i, seed, "worker", f"{type(exc).__name__}: {exc}")
             yield i, row, artifacts
-        self.close()
 
     def close(self) -> None:
+        """Stop the pool now: after ``run`` is exhausted nothing is left to wait for, and
+        after an interrupt or an error the running trials are terminated (SIGTERM, which
+        kills a worker at once, see ``init_worker``), not awaited. Safe to call again."""
         if self.pool is not None:
-            pool, self.pool = self.pool, None
-            pool.close()
-            pool.join()
+            self.pool.stop()
+            self.pool.join()
+            self.pool = None
 
     def __enter__(self):
         return self
 
     def __exit__(self, *exc):
-        if self.pool is not None and exc[0] is not None:
-            self.pool.stop()  # an interrupt or an error in the driver: terminate the running trials
         self.close()
