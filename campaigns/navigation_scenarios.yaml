@@ -18,7 +18,7 @@ params:
     - name: goal too close to the wall
       scenario: nav_near_wall
       goal: {x: 4.15, y: 2.0, yaw: 0.0}
-      expect: refuse
+      outcome: refuse              # the planner must refuse the goal (default: reach)
     - name: path too close to the table edge
       scenario: nav_table_edge
       goal: {x: 3.6, y: -3.4, yaw: -1.5708}

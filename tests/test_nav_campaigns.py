@@ -28,7 +28,7 @@ seed: 11
 params:
   runs_per_configuration: 1
   configurations:
-    - {name: goal too close to the wall, scenario: nav_near_wall, goal: {x: 4.15, y: 2.0, yaw: 0.0}, expect: refuse}
+    - {name: goal too close to the wall, scenario: nav_near_wall, goal: {x: 4.15, y: 2.0, yaw: 0.0}, outcome: refuse}
     - {name: goal between the tables, scenario: nav_cafe, goal: {x: 0.9, y: 2.7, yaw: 1.0}}
 """
 
@@ -65,7 +65,7 @@ def test_table8_refused_goal_is_a_pass_with_its_reason(tmp_path, write_yaml):
     run(f, tmp_path, 2)
     r = {row["configuration"]: row for row in rows(tmp_path / "nav_conf")}
     wall = r["goal too close to the wall"]
-    assert wall["status"] == "pass" and wall["outcome"] == "refused"
+    assert wall["status"] == "pass" and wall["outcome"] == "refused" and wall["expected_outcome"] == "refuse"
     assert "inflated zone" in wall["refusal_reason"] and wall["failure_reason"] == ""
     assert r["goal between the tables"]["status"] == "pass"
     assert "| goal too close to the wall | 1 | 0 | 1 |" in (tmp_path / "nav_conf" / "table.md").read_text()

@@ -60,7 +60,7 @@ def test_seed_changes_rows(tmp_path, write_yaml):
 def test_raise_and_worker_death_become_error_rows(tmp_path, write_yaml):
     f = campaign(write_yaml, trials=5, params="{raise_on: [1], crash_on: [3]}")
     res = run(str(f), "--out", str(tmp_path), "--workers", "2")
-    assert res.exit_code == 0, res.output
+    assert res.exit_code == 3, res.output  # every trial finished, two of them in error
     rows = {int(r["trial"]): r for r in csv.DictReader(open(tmp_path / "st" / "trials.csv"))}
     assert sorted(rows) == [0, 1, 2, 3, 4]
     assert rows[1]["status"] == "error" and "raised on purpose" in rows[1]["failure_reason"]

@@ -20,16 +20,20 @@ def _err(msg: str, code: int = 2):
 
 
 def guarded(fn):
-    """Turn UserError into one line on stderr and exit code 2."""
+    """Turn UserError into one line on stderr and exit code 2; an interrupted run
+    (``Interrupted``) into its message and 128 + the signal (130 SIGINT, 143 SIGTERM)."""
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
-        from waiter_cli.errors import UserError
+        from waiter_cli.errors import Interrupted, UserError
 
         try:
             return fn(*args, **kwargs)
         except UserError as exc:
             _err(str(exc), exc.exit_code)
+        except Interrupted as exc:
+            typer.echo(str(exc), err=True)
+            raise typer.Exit(exc.exit_code) from None
 
     return wrapper
 
@@ -44,40 +48,36 @@ def run_campaign_cmd(
     workers: Optional[int] = typer.Option(None, "--workers", "-w", min=1, help="worker processes [default: CPUs]"),
     profile: Optional[str] = typer.Option(None, "--profile", help="the kind's parameter profile (e.g. thesis)"),
     fresh: bool = typer.Option(False, "--fresh", help="discard earlier results of this campaign"),
+    expect: list[str] = typer.Option([], "--expect", help="one more expectation, e.g. \"pass_rate >= 0.9\" "
+                                     "(repeatable; added to the file's expect:)"),
+    junit: Optional[Path] = typer.Option(None, "--junit", help="write a JUnit XML report here (for CI)"),
+    backend: str = typer.Option("local", "--backend", help="where trials run: local (a process pool here) or "
+                                "dask (a LocalCluster of --workers processes, or --scheduler's cluster)"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="with --backend dask: a running Dask "
+                                            "scheduler, tcp://HOST:PORT (default: env DASK_SCHEDULER_ADDRESS, "
+                                            "else start a LocalCluster)"),
+    dashboard: bool = typer.Option(False, "--dashboard", help="with --backend dask: serve the LocalCluster's "
+                                   "dashboard (needs bokeh)"),
 ):
-    """Run every trial of a campaign (resuming a previous run), then write its table and plots."""
+    """Run every trial of a campaign (resuming a previous run), then write its table and plots.
+
+    Exit code: 0 all trials finished and every expectation met, 1 an expectation not met,
+    2 bad input, 3 a trial ended in error (and every expectation met), 130/143 interrupted."""
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
-        TimeRemainingColumn
 
     from waiter_cli.campaigns.loading import load_campaign
     from waiter_cli.runner.driver import campaign_dir, run_campaign
+    from waiter_cli.runner.progress import RunProgress
+    from waiter_cli.runner.suite import conclude
 
-    resolved = load_campaign(file, trials=trials, seed=seed, profile=profile)
+    resolved = load_campaign(file, trials=trials, seed=seed, profile=profile, expect=expect)
     campaign_dir(out, resolved)  # validates --out before any work
-    console = Console(stderr=True)
-    counts = {"pass": 0, "fail": 0, "error": 0}
-    progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-                        TextColumn("[green]{task.fields[p]} pass [yellow]{task.fields[f]} fail "
-                                   "[red]{task.fields[e]} error"), TimeElapsedColumn(), TimeRemainingColumn(),
-                        console=console)
-    task = None
-
-    def on_start(total: int, done: dict[str, int]):
-        nonlocal task
-        skipped = sum(done.values())
-        if skipped:
-            console.print(f"resuming: {skipped} of {total} trials already done")
-        counts.update(done)
-        task = progress.add_task(resolved.campaign.name, total=total, completed=skipped, p=counts["pass"],
-                                 f=counts["fail"], e=counts["error"])
-
-    def on_row(row: dict):
-        counts[row["status"]] += 1
-        progress.update(task, advance=1, p=counts["pass"], f=counts["fail"], e=counts["error"])
-
-    with progress:
-        info = run_campaign(resolved, out, workers=workers, fresh=fresh, on_start=on_start, on_row=on_row)
+    _check_junit_path(junit)
+    with RunProgress() as bars:
+        on_start, on_row = bars.campaign(resolved.campaign.name)
+        info = run_campaign(resolved, out, workers=workers, fresh=fresh, on_start=on_start, on_row=on_row,
+                            backend=backend, backend_options={"scheduler": scheduler, "dashboard": dashboard})
+    checks, code = conclude(resolved, info)
     summary = info.summary
     out_console = Console()
     from waiter_cli.campaigns.registry import get_kind
@@ -87,8 +87,90 @@ def run_campaign_cmd(
         out_console.print(block, end="\n\n")
     out_console.print(f"{summary['pass']} pass, {summary['fail']} fail, {summary['error']} error "
                       f"of {info.total} trials ({info.skipped} resumed)")
+    _print_checks(out_console, checks)
     out_console.print(f"results: {info.out_dir}/ (trials.csv, summary.json, table.md, table.tex, tables.json, "
                       "plots/)")
+    if junit is not None:
+        from waiter_cli.runner.junit import campaign_report, write_junit
+
+        out_console.print(f"junit: {write_junit(junit, [campaign_report(resolved.as_dict(), info.rows, checks)])}")
+    _exit_with(code, summary)
+
+
+def _check_junit_path(junit: Optional[Path]) -> None:
+    if junit is not None and junit.is_dir():
+        _err(f"--junit {junit}: is a folder, expected a file path for the JUnit XML")
+
+
+def _print_checks(console, checks) -> None:
+    from waiter_cli.runner.expectations import lines
+
+    for i, line in enumerate(lines(checks)):
+        style = None if i == 0 else ("green" if checks[i - 1].met else "bold red")
+        console.print(line, style=style, markup=False, highlight=False, soft_wrap=True)
+
+
+def _exit_with(code: int, summary: dict) -> None:
+    """Exit with ``code``, saying why on stderr when it is not 0."""
+    from waiter_cli.runner.expectations import explain
+
+    if code:
+        typer.echo(explain(code, summary), err=True)
+        raise typer.Exit(code)
+
+
+@run_app.command("suite")
+@guarded
+def run_suite_cmd(
+    file: str = typer.Argument(..., help="suite YAML: a path, or a name in suites/ (e.g. thesis, smoke)"),
+    out: Path = typer.Option(Path("results"), "--out", "-o", help="results root; each campaign writes OUT/<name>/"),
+    workers: Optional[int] = typer.Option(None, "--workers", "-w", min=1, help="worker processes [default: CPUs]"),
+    junit: Optional[Path] = typer.Option(None, "--junit", help="write a JUnit XML report here (for CI)"),
+    trials: Optional[int] = typer.Option(None, "--trials", "-n", help="override every campaign's trials"),
+    fresh: bool = typer.Option(False, "--fresh", help="discard earlier results of the suite's campaigns"),
+):
+    """Run a suite's campaigns into one results root, then write OUT/report.md and report.html.
+
+    Exit code: the worst of its campaigns' (2 > 1 > 3 > 0; see run campaign)."""
+    from rich.console import Console
+
+    from waiter_cli.runner.progress import RunProgress
+    from waiter_cli.runner.suite import junit_reports, load_suite, run_suite, suite_code
+
+    loaded = load_suite(file, trials=trials)
+    _check_junit_path(junit)
+    n = len(loaded.campaigns)
+    with RunProgress(f"suite {loaded.suite.name}", loaded.total_trials) as bars:
+        outcomes, report = run_suite(loaded, out, workers=workers, fresh=fresh,
+                                     on_campaign=lambda i, r: bars.campaign(r.campaign.name, f"{i + 1}/{n}"))
+    console = Console()
+    width = max(len(o.name) for o in outcomes)
+    console.print(f"suite {loaded.suite.name}: {n} campaigns", markup=False, highlight=False)
+    for o in outcomes:
+        if o.info is None:
+            console.print(f"  {o.name:{width}s}  could not run: {o.problem}", style="bold red", markup=False,
+                          highlight=False, soft_wrap=True)
+            continue
+        s = o.info.summary
+        met = f"expectations {sum(c.met for c in o.checks)}/{len(o.checks)} met" if o.checks else "no expectations"
+        console.print(f"  {o.name:{width}s}  {s['pass']} pass, {s['fail']} fail, {s['error']} error of "
+                      f"{o.info.total}; {met}; {o.wall_s:.1f} s; exit {o.code}",
+                      markup=False, highlight=False, soft_wrap=True)
+    for o in outcomes:
+        if o.checks:
+            console.print(f"{o.name}:", markup=False, highlight=False)
+            _print_checks(console, o.checks)
+    if report is not None:
+        console.print(f"report: {report}", markup=False, highlight=False)
+    if junit is not None:
+        from waiter_cli.runner.junit import write_junit
+
+        console.print(f"junit: {write_junit(junit, junit_reports(outcomes))}", markup=False, highlight=False)
+    code = suite_code(outcomes)
+    if code:
+        typer.echo(f"exit {code}: the worst of the suite's campaigns (" + ", ".join(
+            f"{o.name} {o.code}" for o in outcomes if o.code) + ")", err=True)
+        raise typer.Exit(code)
 
 
 @run_app.command("trial")
@@ -174,11 +256,18 @@ def report_cmd(folder: Path = typer.Argument(Path("results"), help="folder holdi
 @app.command("validate")
 @guarded
 def validate_cmd(files: list[Path] = typer.Argument(..., help="campaign, scenario or world YAML files")):
-    """Check YAML files (campaigns, scenarios, worlds) without running anything."""
+    """Check YAML files (campaigns, suites, scenarios, worlds) without running anything."""
     from waiter_cli.campaigns.loading import validate_any
+    from waiter_cli.config.loader import read_yaml
 
     for f in files:
-        what = validate_any(f)
+        data, _ = read_yaml(f)
+        if "campaigns" in data and "kind" not in data:  # a suite: every campaign loads with its overrides
+            from waiter_cli.runner.suite import load_suite
+
+            what = f"suite of {len(load_suite(str(f)).campaigns)} campaigns"
+        else:
+            what = validate_any(f)
         typer.echo(f"ok: {f} ({what})")
 
 
@@ -190,6 +279,7 @@ def list_cmd():
     from waiter_cli.config.trays import tray_catalogue
 
     typer.echo("campaigns: " + ", ".join(available("campaigns")))
+    typer.echo("suites:    " + ", ".join(available("suites")))
     typer.echo("kinds:     " + ", ".join(kind_names()))
     typer.echo("scenarios: " + ", ".join(available("scenarios")))
     typer.echo("worlds:    " + ", ".join(available("scenarios/worlds")))

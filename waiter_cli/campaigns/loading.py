@@ -12,7 +12,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from waiter_cli.campaigns.registry import get_kind, kind_names
-from waiter_cli.config.campaign import Campaign
+from waiter_cli.config.campaign import Campaign, parse_expectations
 from waiter_cli.config.loader import format_validation_error, read_yaml, validate
 from waiter_cli.config.resolve import find_file, load_scenario, load_world
 from waiter_cli.config.resolved import Resolved, file_digest, scenario_key
@@ -24,10 +24,18 @@ from waiter_cli.paths import robot_models_dir
 
 
 def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = None,
-                  profile: str | None = None) -> Resolved:
+                  profile: str | None = None, expect: list[str] | None = None) -> Resolved:
+    """``expect``: expectations added to the file's (e.g. from ``--expect``)."""
     path = find_file(ref, "campaigns", "campaign")
     data, lines = read_yaml(path)
+    if "expect" in data:  # one line naming file:line: expect[i] (pydantic would say expect.0)
+        data = {**data, "expect": parse_expectations(
+            data["expect"], lambda i: f"{path}:{lines.get(('expect',) if i is None else ('expect', i), '')}: "
+                                      + ("expect" if i is None else f"expect[{i}]"))}
     campaign = validate(Campaign, data, path, lines)
+    if expect:
+        extra = parse_expectations(list(expect), lambda i: f"--expect {expect[i]!r}" if i is not None else "--expect")
+        campaign = campaign.model_copy(update={"expect": [*campaign.expect, *extra]})
     updates = {k: v for k, v in (("trials", trials), ("seed", seed), ("profile", profile)) if v is not None}
     if "trials" in updates and updates["trials"] < 1:
         raise UserError(f"--trials: expected an integer >= 1, got {trials}")
@@ -97,8 +105,9 @@ def validate_any(path: Path) -> str:
 
         try:
             load_map(Path(path))
-        except (OSError, ValueError, KeyError) as exc:
-            raise UserError(f"{path}: not a readable map_server map: {exc}") from None
+        except (OSError, ValueError, KeyError, TypeError, IndexError) as exc:  # what its parsers raise
+            what = " ".join(str(exc).splitlines()) or type(exc).__name__
+            raise UserError(f"{path}: not a readable map_server map: {what}") from None
         return "map"
     if "interior" in data or "table_types" in data or "objects" in data:
         load_world(str(path))

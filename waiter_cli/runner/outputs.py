@@ -27,34 +27,74 @@ def write_csv(path: Path, rows: list[dict]) -> None:
     tmp.replace(path)
 
 
-def _stats(values: list[float]) -> dict:
+def _stats(values: list) -> dict:
+    """mean, median, min, max, p95 (linear interpolation, as numpy.percentile), std (sample,
+    n - 1; None for one value) and n of the finite numbers among ``values`` ({} if none)."""
     vals = [v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)]
     if not vals:
         return {}
     vals.sort()
     n = len(vals)
     mean = sum(vals) / n
+    pos = 0.95 * (n - 1)
+    lo = int(pos)
+    p95 = vals[lo] + (pos - lo) * (vals[min(lo + 1, n - 1)] - vals[lo])
+    std = math.sqrt(sum((v - mean) ** 2 for v in vals) / (n - 1)) if n > 1 else None
     return {"mean": mean, "min": vals[0], "max": vals[-1], "median": vals[n // 2] if n % 2 else
-            0.5 * (vals[n // 2 - 1] + vals[n // 2]), "n": n}
+            0.5 * (vals[n // 2 - 1] + vals[n // 2]), "p95": p95, "std": std, "n": n}
 
 
-def summarise(rows: list[dict], total: int, kind_summary: dict) -> dict:
+GROUP_MAX_VALUES = 20  # a text column with more distinct values is not grouped (e.g. free text)
+
+
+def _counts(rows: list[dict]) -> dict:
     counts = {s: sum(r["status"] == s for r in rows) for s in ("pass", "fail", "error")}
+    return {"finished": len(rows), **counts, "pass_rate": counts["pass"] / len(rows) if rows else None}
+
+
+def _metrics(rows: list[dict], cols: list[str]) -> dict:
     metrics = {}
-    for col in columns(rows):
+    for col in cols:
         if col in ("trial", "seed"):
             continue
         st = _stats([r.get(col) for r in rows])
         if st:
             metrics[col] = st
+    return metrics
+
+
+def group_columns(rows: list[dict]) -> list[str]:
+    """Text columns to group by (``configuration``, ``status``, ...): every value a string,
+    at most GROUP_MAX_VALUES distinct ones; ``*reason`` columns (free text) excluded."""
+    out = []
+    for col in columns(rows):
+        vals = [r[col] for r in rows if r.get(col) is not None]
+        if (vals and not col.endswith("reason") and all(isinstance(v, str) for v in vals)
+                and len(set(vals)) <= GROUP_MAX_VALUES):
+            out.append(col)
+    return out
+
+
+def summarise(rows: list[dict], total: int, kind_summary: dict) -> dict:
+    """summary.json: counts, pass rate, failure reasons, statistics of every numeric column,
+    and ``groups[column][value]`` (the same counts and statistics per value of each text
+    column, e.g. per ``configuration``), which ``expect:`` lines such as
+    ``configuration == 'Tray2': pass_rate >= 0.9`` are judged on."""
+    cols = columns(rows)
     reasons: dict[str, int] = {}
     for r in rows:
         if r["status"] != "pass":
             key = f"{r['failure_stage']}: {r['failure_reason']}"
             reasons[key] = reasons.get(key, 0) + 1
-    return {"trials": total, "finished": len(rows), **counts,
-            "pass_rate": counts["pass"] / len(rows) if rows else None,
-            "failures": reasons, "metrics": metrics, **({"kind": kind_summary} if kind_summary else {})}
+    groups: dict[str, dict] = {}
+    for col in group_columns(rows):
+        by: dict[str, list[dict]] = {}
+        for r in rows:
+            if r.get(col) is not None:
+                by.setdefault(r[col], []).append(r)
+        groups[col] = {v: {**_counts(g), "metrics": _metrics(g, cols)} for v, g in by.items()}
+    return {"trials": total, **_counts(rows), "failures": reasons, "metrics": _metrics(rows, cols),
+            "groups": groups, **({"kind": kind_summary} if kind_summary else {})}
 
 
 def write_tables(out_dir: Path, resolved_dict: dict, blocks: list) -> None:
@@ -82,4 +122,5 @@ def write_outputs(out_dir: Path, resolved_dict: dict, rows: list[dict], total: i
     plots_dir.mkdir(exist_ok=True)
     if rows:
         kind.plots(rows, plots_dir, resolved_dict, out_dir / "artifacts")
+    from waiter_cli.runner.provenance import write_provenance; write_provenance(out_dir, resolved_dict, rows)
     return summary

@@ -4,6 +4,7 @@ profile), the goal, the map, and Table 8's configurations."""
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
 from pydantic import Field
@@ -35,8 +36,21 @@ class NavConfiguration(Configuration):
     """A Table 8 case: a scenario (start pose, added objects), a goal, what must happen."""
 
     goal: Goal
-    expect: str = Field("reach", pattern="^(reach|refuse)$",
-                        description="reach: drive to the goal; refuse: the planner must refuse the goal")
+    outcome: str = Field("reach", pattern="^(reach|refuse)$",
+                         description="reach: drive to the goal; refuse: the planner must refuse the goal")
+
+
+def _old_spelling(conf: Any, i: int) -> Any:
+    """``expect: reach|refuse``, the old name of ``outcome:`` (``expect:`` now means a
+    campaign's expectations), still read, with a one-line deprecation message on stderr."""
+    if not isinstance(conf, dict) or "expect" not in conf:
+        return conf
+    if "outcome" in conf:
+        raise ValueError(f"configurations[{i}]: give outcome: only (expect: is its deprecated old name)")
+    conf = {k: v for k, v in conf.items() if k != "expect"} | {"outcome": conf["expect"]}
+    print(f"warning: params.configurations[{i}]: 'expect: {conf['outcome']}' is deprecated, "
+          f"write 'outcome: {conf['outcome']}'", file=sys.stderr)
+    return conf
 
 
 class NavigationParams(Strict):
@@ -62,5 +76,6 @@ def make_params(model: type[Strict], profile: str, overrides: dict[str, Any]) ->
     confs = overrides.get("configurations")
     if isinstance(confs, list):
         runs = overrides.get("runs_per_configuration", ScenariosParams.model_fields["runs_per_configuration"].default)
+        confs = [_old_spelling(c, i) for i, c in enumerate(confs)]
         data["configurations"] = [{"trials": runs, **c} if isinstance(c, dict) else c for c in confs]
     return model.model_validate(data)

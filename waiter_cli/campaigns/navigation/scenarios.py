@@ -33,9 +33,9 @@ class NavigationScenarios(Navigation):
         conf, _ = configuration_for(p.configurations, ctx.trial)
         scen, world = ctx.resolved.scenario_for(conf.scenario)
         m, res, arts = drive_trial(ctx, scen, world, conf.goal, p.nav, p.map, p.artifacts)
-        m = {"configuration": conf.name, "expect": conf.expect, "outcome": _outcome(res, m),
+        m = {"configuration": conf.name, "expected_outcome": conf.outcome, "outcome": _outcome(res, m),
              "scenario": conf.scenario, **m}
-        if conf.expect == "refuse":
+        if conf.outcome == "refuse":
             refused = res.stage == "global_planner" and "inflated zone" in res.reason
             m["refusal_reason"] = res.reason if refused else ""
             failure = nav_failure(res)

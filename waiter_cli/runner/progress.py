@@ -1,0 +1,70 @@
+"""The Rich progress bars of ``waiter run campaign`` and ``waiter run suite`` (on stderr):
+one bar per campaign with its pass / fail / error counts, and for a suite an overall bar
+over all its trials that says which campaign runs."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+
+class RunProgress:
+    """``with RunProgress() as bars: on_start, on_row = bars.campaign(name)``, then pass the
+    two callbacks to the driver's ``run_campaign``. ``total`` (a suite's trials over all its
+    campaigns) adds the overall bar titled ``title``."""
+
+    def __init__(self, title: str | None = None, total: int | None = None, console=None):
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
+            TimeRemainingColumn
+
+        self.console = console or Console(stderr=True)
+        self.bars = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                             TextColumn("[green]{task.fields[p]} pass [yellow]{task.fields[f]} fail "
+                                        "[red]{task.fields[e]} error"), TimeElapsedColumn(), TimeRemainingColumn(),
+                             console=self.console)
+        self.title = title
+        self.totals = {"pass": 0, "fail": 0, "error": 0}
+        self.overall = None
+        if total is not None:
+            self.overall = self.bars.add_task(title or "all", total=total, p=0, f=0, e=0)
+
+    def __enter__(self) -> RunProgress:
+        self.bars.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.bars.stop()
+
+    def _update_overall(self, advance: int) -> None:
+        if self.overall is not None:
+            t = self.totals
+            self.bars.update(self.overall, advance=advance, p=t["pass"], f=t["fail"], e=t["error"])
+
+    def campaign(self, label: str, position: str = "") -> tuple[Callable, Callable]:
+        """Callbacks ``on_start(total, done)`` and ``on_row(row)`` for one campaign's bar;
+        ``position`` (e.g. ``2/5``) goes into the overall bar's title."""
+        if self.overall is not None:
+            self.bars.update(self.overall, description=f"{self.title}: campaign {position} {label}".rstrip())
+        counts = {"pass": 0, "fail": 0, "error": 0}
+        task = None
+
+        def on_start(total: int, done: dict[str, int]) -> None:
+            nonlocal task
+            skipped = sum(done.values())
+            if skipped:
+                which = f" {label}" if self.overall is not None else ""
+                self.console.print(f"resuming{which}: {skipped} of {total} trials already done")
+            counts.update(done)
+            for k, v in done.items():
+                self.totals[k] += v
+            self._update_overall(skipped)
+            task = self.bars.add_task(label, total=total, completed=skipped, p=counts["pass"], f=counts["fail"],
+                                      e=counts["error"])
+
+        def on_row(row: dict) -> None:
+            counts[row["status"]] += 1
+            self.totals[row["status"]] += 1
+            self.bars.update(task, advance=1, p=counts["pass"], f=counts["fail"], e=counts["error"])
+            self._update_overall(1)
+
+        return on_start, on_row
