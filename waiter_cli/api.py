@@ -7,6 +7,7 @@
     res.rows                 # pandas DataFrame, one row per trial (trials.csv)
     res.summary["pass_rate"] # summary.json as a dict
     res.campaign["params"]   # the fully resolved campaign (campaign.yaml)
+    res.exit_code            # what `waiter run campaign` would exit with (0 all met, 1, 3)
 """
 
 from __future__ import annotations
@@ -25,27 +26,40 @@ class Results:
     summary: dict
     campaign: dict
 
+    @property
+    def exit_code(self) -> int | None:
+        """0 every expectation met, 1 one not met, 3 trials in error (as the CLI); None if not judged."""
+        return self.summary.get("exit_code")
+
 
 def load_campaign(campaign: str | Path, *, trials: int | None = None, seed: int | None = None,
-                  profile: str | None = None):
-    """A campaign file (path, or a name in campaigns/) validated and resolved (``Resolved``)."""
+                  profile: str | None = None, expect: list[str] | None = None):
+    """A campaign file (path, or a name in campaigns/) validated and resolved (``Resolved``);
+    ``expect`` adds expectations to the file's."""
     from waiter_cli.campaigns.loading import load_campaign as _load
 
-    return _load(str(campaign), trials=trials, seed=seed, profile=profile)
+    return _load(str(campaign), trials=trials, seed=seed, profile=profile, expect=expect)
 
 
 def run_campaign(campaign, out: str | Path = "results", *, trials: int | None = None, seed: int | None = None,
-                 profile: str | None = None, workers: int | None = None, fresh: bool = False,
+                 profile: str | None = None, expect: list[str] | None = None, workers: int | None = None,
+                 fresh: bool = False, backend: str = "local", backend_options: dict | None = None,
                  on_row=None) -> Results:
-    """Run (or resume) every trial of ``campaign`` (a name, a path or a ``Resolved``) and write
-    the complete results folder ``out/<name>/``; returns it read back with :func:`load_results`.
-    ``on_row(row)`` is called as each trial finishes. Bad input raises ``waiter_cli.errors.UserError``."""
+    """Run (or resume) every trial of ``campaign`` (a name, a path or a ``Resolved``), write the
+    complete results folder ``out/<name>/`` and judge its expectations (as the CLI does);
+    returns the folder read back with :func:`load_results`. ``backend``: ``local`` or ``dask``
+    (``backend_options``: e.g. ``{"scheduler": "tcp://host:8786"}``). ``on_row(row)`` is called
+    as each trial finishes. Bad input raises ``waiter_cli.errors.UserError``; an interrupt
+    ``waiter_cli.errors.Interrupted`` (finished trials kept)."""
     from waiter_cli.config.resolved import Resolved
     from waiter_cli.runner.driver import run_campaign as _run
+    from waiter_cli.runner.suite import conclude
 
     resolved = campaign if isinstance(campaign, Resolved) else load_campaign(
-        campaign, trials=trials, seed=seed, profile=profile)
-    info = _run(resolved, Path(out), workers=workers, fresh=fresh, on_row=on_row)
+        campaign, trials=trials, seed=seed, profile=profile, expect=expect)
+    info = _run(resolved, Path(out), workers=workers, fresh=fresh, on_row=on_row, backend=backend,
+                backend_options=backend_options)
+    conclude(resolved, info)
     return load_results(info.out_dir)
 
 

@@ -91,22 +91,26 @@ def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None,
     from waiter_cli.runner.backends import make_backend
 
     out_dir = campaign_dir(out_root, resolved)
-    prepare(out_dir, resolved, fresh)
     kind = get_kind(resolved.campaign.kind)
     total = resolved.campaign.trials
-    with StopOnSignal() as stop:
-        with ResultsStore(out_dir / "trials.db") as store:
-            done = store.done()
-            pending = [i for i in range(total) if i not in done]
-            if on_start:
-                finished = [r["status"] for r in store.rows() if r["trial"] < total]
-                on_start(total, {s: finished.count(s) for s in ("pass", "fail", "error")})
-            if pending:
-                options = {"workers": workers, "log_path": str(out_dir / "worker.log"),
-                           "fresh_process": kind.fresh_process, **(backend_options or {})}
-                _run_pending(make_backend(backend, **options), resolved, pending, out_dir, store, on_row, stop)
-            rows = [r for r in store.rows() if r["trial"] < total]
-        summary = write_outputs(out_dir, resolved.as_dict(), rows, total)  # after an interrupt too
+    options = {"workers": workers, "log_path": str(out_dir / "worker.log"),
+               "fresh_process": kind.fresh_process, **(backend_options or {})}
+    runner = make_backend(backend, **options)  # a bad backend or scheduler is refused before anything is written
+    try:
+        prepare(out_dir, resolved, fresh)
+        with StopOnSignal() as stop:
+            with ResultsStore(out_dir / "trials.db") as store:
+                done = store.done()
+                pending = [i for i in range(total) if i not in done]
+                if on_start:
+                    finished = [r["status"] for r in store.rows() if r["trial"] < total]
+                    on_start(total, {s: finished.count(s) for s in ("pass", "fail", "error")})
+                if pending:
+                    _run_pending(runner, resolved, pending, out_dir, store, on_row, stop)
+                rows = [r for r in store.rows() if r["trial"] < total]
+            summary = write_outputs(out_dir, resolved.as_dict(), rows, total)  # after an interrupt too
+    finally:
+        runner.close()
     if stop.stopped:
         raise Interrupted(stop.signum, len(rows), total)
     return RunInfo(out_dir, total, total - len(pending), rows, summary)
