@@ -106,3 +106,9 @@ def test_help_lists_the_workflow():
     assert res.exit_code == 0
     for cmd in ("run", "map", "report", "validate", "list", "show"):
         assert cmd in res.output
+
+
+def test_a_navigation_campaign_naming_a_missing_map_is_bad_input(tmp_path):
+    f = tmp_path / "nav.yaml"
+    f.write_text("name: nm\nkind: navigation\nscenario: nav_cafe\ntrials: 1\nparams:\n  map: nowhere/map.yaml\n")
+    check_error(invoke("validate", str(f)), str(f), "params: map: no such map file 'nowhere/map.yaml'")

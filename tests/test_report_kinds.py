@@ -100,3 +100,14 @@ def test_terminal_tables_are_the_documented_views():
     term = get_kind("navigation").terminal_table(synthetic_rows("navigation"), res)
     summary = [b for b in full if type(b).__name__ == "Paragraph" and b.text.startswith("Reached")]
     assert summary and summary[0] in term and len(term[0].columns) < len(full[0].columns)
+
+
+def test_the_navigation_plots_survive_a_campaign_whose_every_trial_is_an_error(tmp_path):
+    from waiter_cli.campaigns.navigation.report import nav_plots
+
+    rows = [{"trial": i, "seed": 1, "status": "error", "failure_stage": "exception", "failure_reason": "boom",
+             "wall_s": 0.1} for i in range(2)]
+    resolved = {"campaign": {"name": "n", "kind": "navigation", "profile": "safe"}, "params": {"map": ""},
+                "world": {"name": "cafe"}}
+    written = nav_plots(rows, tmp_path, resolved, tmp_path / "artifacts", scatter=True)
+    assert [p.name for p in written] == ["paths.png"]  # the map is drawn; no poses to scatter

@@ -54,3 +54,11 @@ def shipped_inputs() -> dict[str, Path] | None:
     """The driver's input files shipped with the campaign (label -> local path), or None when
     trials run where the campaign was loaded and look their files up themselves."""
     return _shipped_inputs
+
+
+def is_file(p: Path) -> bool:
+    """``p.is_file()``, False for a path the file system cannot even look up (e.g. too long)."""
+    try:
+        return Path(p).is_file()
+    except (OSError, ValueError):  # ValueError: an embedded NUL byte
+        return False

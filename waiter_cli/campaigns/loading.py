@@ -20,7 +20,7 @@ from waiter_cli.config.scenario import Scenario
 from waiter_cli.config.trays import tray_catalogue
 from waiter_cli.config.world import World
 from waiter_cli.errors import UserError
-from waiter_cli.paths import robot_models_dir
+from waiter_cli.paths import is_file, robot_models_dir
 
 
 def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = None,
@@ -74,7 +74,11 @@ def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = Non
     except ValueError as exc:
         raise UserError(f"{path}: params: {exc}") from None
     resolved = Resolved(path, campaign, scenario, world, params, loaded)
-    resolved.inputs = input_digests(resolved, kind.input_files(params, resolved))
+    try:
+        kind_files = kind.input_files(params, resolved)
+    except ValueError as exc:
+        raise UserError(f"{path}: params: {exc}") from None
+    resolved.inputs = input_digests(resolved, kind_files)
     return resolved
 
 
@@ -90,7 +94,7 @@ def input_digests(resolved: Resolved, kind_files: dict[str, Path]) -> dict[str, 
     files.update(kind_files)
     out = {}
     for label, p in files.items():
-        out[label] = file_digest(p) if Path(p).is_file() else "missing"
+        out[label] = file_digest(p) if is_file(p) else "missing"
     return out
 
 

@@ -12,14 +12,7 @@ from waiter_cli.config.scenario import Scenario
 from waiter_cli.config.trays import tray_catalogue
 from waiter_cli.config.world import World
 from waiter_cli.errors import UserError
-from waiter_cli.paths import data_dirs
-
-
-def _is_file(p: Path) -> bool:
-    try:
-        return p.is_file()
-    except OSError:  # e.g. a name too long for the file system: no such file
-        return False
+from waiter_cli.paths import data_dirs, is_file
 
 
 def shown(ref: str) -> str:
@@ -34,13 +27,13 @@ def find_file(ref: str, folder: str, what: str, relative_to: Path | None = None)
     if relative_to is not None and not cand.is_absolute():
         tries.append(relative_to / cand)
     for t in tries:
-        if _is_file(t):
+        if is_file(t):
             return t
     if len(cand.parts) == 1:
         stem = cand.stem if cand.suffix in (".yaml", ".yml") else ref
         for d in data_dirs(folder):
             for name in (f"{stem}.yaml", f"{stem}.yml"):
-                if _is_file(d / name):
+                if is_file(d / name):
                     return d / name
     known = ", ".join(available(folder)) or "none"
     raise UserError(f"{shown(ref)}: no such {what} (a path, or a name in {folder}/: {known})")

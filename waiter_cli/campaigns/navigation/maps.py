@@ -52,16 +52,24 @@ def _load_shipped(yaml_path: Path, shipped: dict[str, Path]):
 
 
 def map_files(ref: str, world) -> dict[str, Path]:
-    """The files ``load_nav_map`` reads (map YAML and its image), for the fingerprint."""
+    """The files ``load_nav_map`` reads (map YAML and its image), for the fingerprint; {} when
+    no map file exists (the mapper builds one). A named map that is not there or does not
+    name its image raises ValueError (bad input)."""
     from waiter_cli.navigation.mapio import map_image_path
-    from waiter_cli.paths import data_dirs
+    from waiter_cli.paths import data_dirs, is_file
 
     path = Path(ref) if ref else None
     if path is None:
         for d in data_dirs("scenarios/maps"):
-            if (d / f"{world.name}.yaml").is_file():
+            if is_file(d / f"{world.name}.yaml"):
                 path = d / f"{world.name}.yaml"
                 break
-    if path is None or not path.is_file():
-        return {}
-    return {f"map/{path.name}": path, f"map/{map_image_path(path).name}": map_image_path(path)}
+        if path is None:
+            return {}
+    elif not is_file(path):
+        raise ValueError(f"map: no such map file {ref!r}")
+    try:
+        image = map_image_path(path)
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"map: {exc}") from None
+    return {f"map/{path.name}": path, f"map/{image.name}": image}

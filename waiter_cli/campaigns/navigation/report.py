@@ -181,10 +181,10 @@ def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Pa
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     written.append(save_figure(fig, out_dir / "paths.png"))
-    if scatter and rows:
+    ok = [r for r in rows if r.get("achieved_x") is not None]  # error rows have no poses
+    if scatter and ok:
         fig, ax = plt.subplots(figsize=(5, 5))
-        gx, gy, gt = rows[0]["goal_x"], rows[0]["goal_y"], rows[0]["goal_theta"]
-        ok = [r for r in rows if r.get("achieved_x") is not None]
+        gx, gy, gt = ok[0]["goal_x"], ok[0]["goal_y"], ok[0]["goal_theta"]
         dx = np.array([1000 * (r["achieved_x"] - gx) for r in ok])
         dy = np.array([1000 * (r["achieved_y"] - gy) for r in ok])
         th = np.array([r["achieved_theta"] for r in ok])
