@@ -2,16 +2,16 @@
 
 Python API (imported lazily, so ``waiter --help`` stays instant)::
 
-    from waiter_cli import run_campaign, load_results, load_campaign
+    from waiter_cli import run_campaign, run_sweep, load_results, load_campaign
 """
 
 from waiter_cli.version import __version__
 
-__all__ = ["load_campaign", "load_results", "run_campaign", "__version__"]
+__all__ = ["load_campaign", "load_results", "run_campaign", "run_sweep", "__version__"]
 
 
 def __getattr__(name: str):
-    if name in ("load_campaign", "load_results", "run_campaign"):
+    if name in ("load_campaign", "load_results", "run_campaign", "run_sweep"):
         from waiter_cli import api
 
         return getattr(api, name)

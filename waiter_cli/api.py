@@ -8,6 +8,7 @@
     res.summary["pass_rate"] # summary.json as a dict
     res.campaign["params"]   # the fully resolved campaign (campaign.yaml)
     res.exit_code            # what `waiter run campaign` would exit with (0 all met, 1, 3)
+    run_sweep("sweep_nav_speed")  # {variant: Results}, every variant through one pool
 """
 
 from __future__ import annotations
@@ -61,6 +62,25 @@ def run_campaign(campaign, out: str | Path = "results", *, trials: int | None = 
                 backend_options=backend_options)
     conclude(resolved, info)
     return load_results(info.out_dir)
+
+
+def run_sweep(campaign: str | Path, out: str | Path = "results", *, trials: int | None = None,
+              seed: int | None = None, profile: str | None = None, expect: list[str] | None = None,
+              workers: int | None = None, fresh: bool = False, backend: str = "local",
+              backend_options: dict | None = None) -> dict[str, Results]:
+    """Run (or resume) every variant of the sweep in ``campaign`` (a file with ``sweep:``)
+    through one backend, as ``waiter run campaign`` does; returns each variant's folder read
+    back, by variant name (``out/<name>/<variant>/``). A file without a sweep raises UserError."""
+    from waiter_cli.campaigns.loading import load_sweep
+    from waiter_cli.errors import UserError
+    from waiter_cli.runner.sweep import run_sweep as _run
+
+    loaded = load_sweep(str(campaign), trials=trials, seed=seed, profile=profile, expect=expect)
+    if loaded is None:
+        raise UserError(f"{campaign}: not a sweep (no sweep:); use run_campaign")
+    outcomes, _, _ = _run(loaded, Path(out), workers=workers, fresh=fresh, backend=backend,
+                          backend_options=backend_options)
+    return {o.resolved.variant["variant"]: load_results(o.info.out_dir) for o in outcomes}
 
 
 def load_results(folder: str | Path) -> Results:

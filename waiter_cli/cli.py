@@ -60,23 +60,28 @@ def run_campaign_cmd(
                                    "dashboard (needs bokeh)"),
 ):
     """Run every trial of a campaign (resuming a previous run), then write its table and plots.
+    A campaign with a sweep: runs every variant (all through one pool), then compares them.
 
-    Exit code: 0 all trials finished and every expectation met, 1 an expectation not met,
+    Exit code (a sweep: the worst of its variants'): 0 all trials finished and every expectation met, 1 an expectation not met,
     2 bad input, 3 a trial ended in error (and every expectation met), 130/143 interrupted."""
     from rich.console import Console
 
-    from waiter_cli.campaigns.loading import load_campaign
+    from waiter_cli.campaigns.loading import load_campaign, load_sweep
     from waiter_cli.runner.driver import campaign_dir, run_campaign
     from waiter_cli.runner.progress import RunProgress
     from waiter_cli.runner.suite import conclude
 
+    options = {"scheduler": scheduler, "dashboard": dashboard}
+    sweep = load_sweep(file, trials=trials, seed=seed, profile=profile, expect=expect)
+    if sweep is not None:
+        return _run_sweep(sweep, out, workers, fresh, junit, backend, options)
     resolved = load_campaign(file, trials=trials, seed=seed, profile=profile, expect=expect)
     campaign_dir(out, resolved)  # validates --out before any work
     _check_junit_path(junit)
     with RunProgress() as bars:
         on_start, on_row = bars.campaign(resolved.campaign.name)
         info = run_campaign(resolved, out, workers=workers, fresh=fresh, on_start=on_start, on_row=on_row,
-                            backend=backend, backend_options={"scheduler": scheduler, "dashboard": dashboard})
+                            backend=backend, backend_options=options)
     checks, code = conclude(resolved, info)
     summary = info.summary
     out_console = Console()
@@ -95,6 +100,60 @@ def run_campaign_cmd(
 
         out_console.print(f"junit: {write_junit(junit, [campaign_report(resolved.as_dict(), info.rows, checks)])}")
     _exit_with(code, summary)
+
+
+def _run_sweep(loaded, out: Path, workers, fresh: bool, junit: Optional[Path], backend: str, options: dict):
+    from rich.console import Console
+
+    from waiter_cli.report.render import to_terminal
+    from waiter_cli.runner.progress import RunProgress
+    from waiter_cli.runner.suite import junit_reports
+    from waiter_cli.runner.sweep import run_sweep, sweep_code, sweep_dir
+
+    sweep_dir(out, loaded)  # validates --out before any work
+    _check_junit_path(junit)
+    n = len(loaded.variants)
+    with RunProgress(f"sweep {loaded.name}: {n} variants", loaded.total_trials) as bars:
+        on_start, on_row = bars.variants([r.variant["variant"] for r in loaded.variants])
+        outcomes, root, table = run_sweep(loaded, out, workers=workers, fresh=fresh, on_start=on_start,
+                                          on_row=on_row, backend=backend, backend_options=options)
+    console = Console()
+    for block in to_terminal(table):
+        console.print(block, end="\n\n")
+    console.print(f"sweep {loaded.name}: {n} variants", markup=False, highlight=False)
+    _print_outcomes(console, outcomes, label=lambda o: o.resolved.variant["variant"], wall=False)
+    console.print(f"results: {root}/ (a folder per variant, sweep.json, comparison.md, plots/)", markup=False,
+                  highlight=False)
+    if junit is not None:
+        from waiter_cli.runner.junit import write_junit
+
+        console.print(f"junit: {write_junit(junit, junit_reports(outcomes))}", markup=False, highlight=False)
+    code = sweep_code(outcomes)
+    if code:
+        typer.echo(f"exit {code}: the worst of the sweep's variants (" + ", ".join(
+            f"{o.resolved.variant['variant']} {o.code}" for o in outcomes if o.code) + ")", err=True)
+        raise typer.Exit(code)
+
+
+def _print_outcomes(console, outcomes, label=lambda o: o.name, wall: bool = True) -> None:
+    """One line per campaign of a suite or variant of a sweep, then the expectations of each."""
+    width = max(len(label(o)) for o in outcomes)
+    for o in outcomes:
+        if o.info is None:
+            console.print(f"  {label(o):{width}s}  could not run: {o.problem}", style="bold red", markup=False,
+                          highlight=False, soft_wrap=True)
+            continue
+        s = o.info.summary
+        met = f"expectations {sum(c.met for c in o.checks)}/{len(o.checks)} met" if o.checks else "no expectations"
+        took = f"; {o.wall_s:.1f} s" if wall else ""  # a sweep's variants run at once: their resumed trials
+        resumed = f" ({o.info.skipped} resumed)" if not wall and o.info.skipped else ""
+        console.print(f"  {label(o):{width}s}  {s['pass']} pass, {s['fail']} fail, {s['error']} error of "
+                      f"{o.info.total}{resumed}; {met}{took}; exit {o.code}",
+                      markup=False, highlight=False, soft_wrap=True)
+    for o in outcomes:
+        if o.checks:
+            console.print(f"{label(o)}:", markup=False, highlight=False)
+            _print_checks(console, o.checks)
 
 
 def _check_junit_path(junit: Optional[Path]) -> None:
@@ -144,22 +203,8 @@ def run_suite_cmd(
         outcomes, report = run_suite(loaded, out, workers=workers, fresh=fresh,
                                      on_campaign=lambda i, r: bars.campaign(r.campaign.name, f"{i + 1}/{n}"))
     console = Console()
-    width = max(len(o.name) for o in outcomes)
     console.print(f"suite {loaded.suite.name}: {n} campaigns", markup=False, highlight=False)
-    for o in outcomes:
-        if o.info is None:
-            console.print(f"  {o.name:{width}s}  could not run: {o.problem}", style="bold red", markup=False,
-                          highlight=False, soft_wrap=True)
-            continue
-        s = o.info.summary
-        met = f"expectations {sum(c.met for c in o.checks)}/{len(o.checks)} met" if o.checks else "no expectations"
-        console.print(f"  {o.name:{width}s}  {s['pass']} pass, {s['fail']} fail, {s['error']} error of "
-                      f"{o.info.total}; {met}; {o.wall_s:.1f} s; exit {o.code}",
-                      markup=False, highlight=False, soft_wrap=True)
-    for o in outcomes:
-        if o.checks:
-            console.print(f"{o.name}:", markup=False, highlight=False)
-            _print_checks(console, o.checks)
+    _print_outcomes(console, outcomes)
     if report is not None:
         console.print(f"report: {report}", markup=False, highlight=False)
     if junit is not None:
@@ -180,6 +225,8 @@ def run_trial_cmd(
     trial: int = typer.Option(..., "--trial", "-t", min=0, help="trial index (from 0)"),
     seed: Optional[int] = typer.Option(None, "--seed", help="override the campaign seed"),
     profile: Optional[str] = typer.Option(None, "--profile", help="the kind's parameter profile"),
+    variant: Optional[str] = typer.Option(None, "--variant", help="for a sweep: the variant, by its folder "
+                                          "name (e.g. name=PRMstar,time_limit=1)"),
     gui: bool = typer.Option(False, "--gui", help="open the PyBullet GUI (needs a display)"),
 ):
     """Re-run one trial exactly (same seed as in the campaign) and print its row."""
@@ -189,7 +236,7 @@ def run_trial_cmd(
     from waiter_cli.campaigns.loading import load_campaign
     from waiter_cli.runner.worker import quiet_fds, run_one
 
-    resolved = load_campaign(file, seed=seed, profile=profile)
+    resolved = load_campaign(file, seed=seed, profile=profile, variant=variant)
     if gui and not os.environ.get("DISPLAY"):
         _err("--gui: no display here (DISPLAY is not set)")
     with quiet_fds(not gui):

@@ -65,6 +65,9 @@ class CampaignKind:
     default_profile: str = "default"
     fresh_process: bool = False  # True: one process per trial (e.g. OMPL's global RNG)
     params_model: type[BaseModel] | None = None
+    # the metrics a sweep's comparison shows (box plots, medians); empty: the numeric
+    # non-timing columns whose medians differ between variants
+    key_metrics: tuple[str, ...] = ()
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None) -> BaseModel:
         """The kind's validated parameters: the profile, then the campaign's ``params`` on top.

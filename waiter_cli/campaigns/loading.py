@@ -1,7 +1,8 @@
 """Loading a campaign file: validate it, resolve its scenarios, build the kind's parameters.
 
 This is the one place that needs both the config models and the registered kinds (so it
-lives here, not in ``config/``, which stays a leaf). ``validate_any`` tells campaign,
+lives here, not in ``config/``, which stays a leaf). A sweep's variants (``config/sweep.py``
+expands the ``sweep:`` mapping) are built here too, each exactly as a campaign file would be. ``validate_any`` tells campaign,
 scenario, world and map files apart for ``waiter validate``.
 """
 
@@ -17,6 +18,7 @@ from waiter_cli.config.loader import format_validation_error, read_yaml, validat
 from waiter_cli.config.resolve import find_file, load_scenario, load_world
 from waiter_cli.config.resolved import Resolved, file_digest, scenario_key
 from waiter_cli.config.scenario import Scenario
+from waiter_cli.config.sweep import LoadedSweep, Point, SweepSpec, apply_point, find_point, parse_sweep, variant_lines
 from waiter_cli.config.trays import tray_catalogue
 from waiter_cli.config.world import World
 from waiter_cli.errors import UserError
@@ -24,10 +26,62 @@ from waiter_cli.paths import is_file, robot_models_dir
 
 
 def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = None,
-                  profile: str | None = None, expect: list[str] | None = None) -> Resolved:
-    """``expect``: expectations added to the file's (e.g. from ``--expect``)."""
+                  profile: str | None = None, expect: list[str] | None = None,
+                  variant: str | None = None) -> Resolved:
+    """``expect``: expectations added to the file's (e.g. from ``--expect``). A sweep (a file
+    with ``sweep:``) needs ``variant``, the name of one of its variants (see :func:`load_sweep`)."""
     path = find_file(ref, "campaigns", "campaign")
     data, lines = read_yaml(path)
+    overrides = {"trials": trials, "seed": seed, "profile": profile, "expect": expect}
+    if "sweep" in data:
+        spec = parse_sweep(data["sweep"], path, lines)
+        if variant is None:
+            raise UserError(f"{path}: a sweep of {spec.size()} variants: run them all with waiter run campaign, "
+                            f"or one with --variant NAME (e.g. {spec.points()[0].name})")
+        return _variant(path, data, lines, spec, find_point(spec, variant, path), overrides)
+    if variant is not None:
+        raise UserError(f"--variant {variant}: {path} is not a sweep (it has no sweep:)")
+    return _build(path, data, lines, **overrides)
+
+
+def load_sweep(ref: str, *, trials: int | None = None, seed: int | None = None, profile: str | None = None,
+               expect: list[str] | None = None) -> LoadedSweep | None:
+    """Every variant of the sweep in campaign file ``ref``, each validated like a campaign
+    (a mistake is one line naming the file and the line of the sweep entry); None when the
+    file has no ``sweep:``. ``trials``, ``seed``, ``profile``, ``expect`` apply to every variant."""
+    path = find_file(ref, "campaigns", "campaign")
+    data, lines = read_yaml(path)
+    if "sweep" not in data:
+        return None
+    spec = parse_sweep(data["sweep"], path, lines)
+    overrides = {"trials": trials, "seed": seed, "profile": profile, "expect": expect}
+    variants = [_variant(path, data, lines, spec, point, overrides) for point in spec.points()]
+    return LoadedSweep(path, variants[0].variant["sweep"], spec, variants)
+
+
+def _variant(path: Path, data: dict, lines: dict, spec: SweepSpec, point: Point, overrides: dict) -> Resolved:
+    for opt in ("profile", "seed"):
+        if overrides[opt] is not None and opt in point.values:
+            raise UserError(f"--{opt}: the sweep in {path} varies {opt}; leave --{opt} out")
+    try:
+        vdata = apply_point({k: v for k, v in data.items() if k != "sweep"}, spec, point)
+    except ValueError as exc:
+        raise UserError(f"{path}:{spec.line or ''}: sweep: {exc}") from None
+    try:
+        resolved = _build(path, vdata, variant_lines(lines, spec, point), **overrides)
+    except UserError as exc:  # e.g. a swept scenario name that does not exist: say where it came from
+        msg = str(exc)
+        if msg.startswith(("--", str(path))):
+            raise
+        raise UserError(f"{path}:{spec.line or ''}: sweep: variant {point.name}: {msg}") from None
+    base = resolved.campaign.name
+    resolved.campaign = resolved.campaign.model_copy(update={"name": f"{base}/{point.name}"})
+    resolved.variant = {"sweep": base, "variant": point.name, "values": dict(point.values)}
+    return resolved
+
+
+def _build(path: Path, data: dict, lines: dict, trials: int | None = None, seed: int | None = None,
+           profile: str | None = None, expect: list[str] | None = None) -> Resolved:
     if "expect" in data:  # one line naming file:line: expect[i] (pydantic would say expect.0)
         data = {**data, "expect": parse_expectations(
             data["expect"], lambda i: f"{path}:{lines.get(('expect',) if i is None else ('expect', i), '')}: "
@@ -56,7 +110,7 @@ def load_campaign(ref: str, *, trials: int | None = None, seed: int | None = Non
     if profile is not None and profile != (data.get("profile") or kind.default_profile):
         update["name"] = f"{campaign.name}-{profile}"  # its own results folder
     campaign = campaign.model_copy(update=update)
-    scenario, world = load_scenario(campaign.scenario, path)
+    scenario, world = load_scenario(campaign.scenario, path, lines)
     loaded: dict[str, tuple[Scenario, World]] = {}
 
     def load(ref: str | dict) -> tuple[Scenario, World]:
@@ -102,6 +156,8 @@ def validate_any(path: Path) -> str:
     """Validate a campaign, scenario or world file (told apart by their keys); returns which."""
     data, _ = read_yaml(Path(path))
     if "kind" in data:
+        if "sweep" in data:
+            return f"sweep of {len(load_sweep(str(path)).variants)} campaign variants"
         load_campaign(str(path))
         return "campaign"
     if "image" in data and "resolution" in data:  # a ROS map_server map (from waiter map)

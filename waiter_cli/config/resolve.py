@@ -76,15 +76,18 @@ def _scenario_data(ref: str | dict, origin: Path, seen: tuple = ()) -> tuple[dic
     return data, path
 
 
-def load_scenario(ref: str | dict, origin: Path) -> tuple[Scenario, World]:
+def load_scenario(ref: str | dict, origin: Path, lines: dict | None = None) -> tuple[Scenario, World]:
+    """``lines``: for an inline mapping, the line numbers of the campaign file ``origin``
+    (the mapping at ``scenario``), so its mistakes name the line as ``scenario.<field>``."""
     data, path = _scenario_data(ref, origin)
     if isinstance(ref, dict) and "name" not in data:
         data["name"] = "inline"
+    prefix: tuple = ()
     if not isinstance(ref, dict):
         _, lines = read_yaml(path)
-    else:
-        lines = None
-    scenario = validate(Scenario, data, path, lines)
+    elif lines is not None:
+        prefix = ("scenario",)
+    scenario = validate(Scenario, data, path, lines, prefix)
     if scenario.robot.model not in ROBOTS:
         raise UserError(f"{path}: robot.model: unknown robot {scenario.robot.model!r} (known: {', '.join(ROBOTS)})")
     world = load_world(scenario.world, path.parent)

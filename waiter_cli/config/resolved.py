@@ -38,7 +38,8 @@ class Resolved:
     """Everything a trial needs, validated; picklable so workers receive it whole.
 
     ``inputs`` maps each file a trial reads besides the YAML (robot model, tray URDFs, the
-    navigation map) to the digest of its contents, so editing one refuses a resume."""
+    navigation map) to the digest of its contents, so editing one refuses a resume. A sweep's
+    variant (``variant``) has the campaign name ``<sweep>/<variant>`` (its results folder)."""
 
     source: Path
     campaign: Campaign
@@ -47,6 +48,8 @@ class Resolved:
     params: BaseModel
     scenarios: dict[str, tuple[Scenario, World]] = field(default_factory=dict)
     inputs: dict[str, str] = field(default_factory=dict)
+    # a variant of a sweep: {"sweep": its name, "variant": the folder name, "values": {key: value}}
+    variant: dict[str, Any] | None = None
 
     def all_scenarios(self) -> list[Scenario]:
         return [self.scenario] + [s for s, _ in self.scenarios.values()]
@@ -70,6 +73,8 @@ class Resolved:
                               for k, (s, w) in sorted(self.scenarios.items())}
         d["trays"] = self.trays()
         d["inputs"] = dict(sorted(self.inputs.items()))
+        if self.variant is not None:
+            d["sweep"] = self.variant
         return d
 
     def scenario_for(self, ref: str | dict) -> tuple[Scenario, World]:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, model_serializer, model_validator
 
 from waiter_cli.config.base import Strict
 from waiter_cli.config.world import WorldObject
@@ -51,14 +51,26 @@ class TraySetup(Strict):
 
 
 class DepthNoise(Strict):
-    """Axial depth noise sigma(z) = sigma0 + k * (z - z0)^2 along the ray (Kinect/Xtion class),
-    plus optional disparity quantisation of the given step (m at 1 m depth, scaling with z^2)."""
+    """Axial depth noise sigma(z) = scale * (sigma0 + k * (z - z0)^2) along the ray (Kinect/Xtion
+    class), plus optional disparity quantisation of the given step (m at 1 m depth, scaling with z^2).
+
+    ``scale`` multiplies the whole sigma (for sweeps: ``scenario.sensors.camera.noise.scale``);
+    at its default 1.0 it is left out of dumps, so campaign.yaml and the fingerprint of every
+    scenario that does not set it are as before (and the rows: x * 1.0 is x)."""
 
     model: Literal["none", "axial_quadratic"] = "axial_quadratic"
     sigma0: float = Field(0.0012, ge=0)
     k: float = Field(0.0019, ge=0)
     z0: float = 0.4
     quantisation: float = Field(0.0, ge=0)
+    scale: float = Field(1.0, ge=0, allow_inf_nan=False, description="factor on sigma (sigma0 and k together)")
+
+    @model_serializer(mode="wrap")
+    def _unit_scale_left_out(self, handler):
+        out = handler(self)
+        if self.scale == 1.0 and isinstance(out, dict):
+            out.pop("scale", None)
+        return out
 
 
 class CameraSetup(Strict):

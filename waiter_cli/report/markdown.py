@@ -3,7 +3,9 @@ document, written as ``report.md`` and a self-contained ``report.html`` (images 
 
 The document opens with the overview against the thesis (:mod:`waiter_cli.report.overview`),
 then one section per thesis table in table order, each campaign with its tables, plots, a link
-to its trials.csv and its provenance, then "Other campaigns" (kinds that are no thesis table).
+to its trials.csv and its provenance, then "Other campaigns" (kinds that are no thesis table),
+then "Sweeps": each sweep's comparison (:mod:`waiter_cli.report.sweeps`) and its variants.
+A sweep's variants never stand in for a thesis table's campaigns (nor appear among them).
 """
 
 from __future__ import annotations
@@ -63,13 +65,13 @@ def provenance_table(c: Campaign) -> Table:
     return Table(["provenance", ""], rows, "Provenance:", align=["l", "l"], notes=notes, fold=True)
 
 
-def campaign_section(c: Campaign) -> list[Block]:
+def campaign_section(c: Campaign, level: int = 2) -> list[Block]:
     """One campaign: heading, what ran, counts, tables, failures, plots and provenance."""
     rel = c.rel.as_posix()
     scenario = (c.resolved.get("scenario") or {}).get("name", MISSING)
     csv = f"[{rel}/trials.csv]({rel}/trials.csv)" if (c.path / "trials.csv").exists() else "no trials.csv"
     doc: list[Block] = [
-        Heading(c.name, 2),
+        Heading(c.name, level),
         Paragraph(f"kind `{c.kind}`, profile `{c.profile}`, scenario `{scenario}`, seed {c.campaign.get('seed')}, "
                   f"waiter {c.resolved.get('waiter_version', '?')}; every trial: {csv}")]
     s = c.summary
@@ -88,10 +90,15 @@ def campaign_section(c: Campaign) -> list[Block]:
 
 def report_document(root: Path, campaigns: list[Campaign]) -> list[Block]:
     from waiter_cli.report.overview import THESIS_TABLES, ordered, overview
+    from waiter_cli.report.sweeps import find_sweeps, sweep_blocks
 
     date = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    sweeps, campaigns = find_sweeps(Path(root), campaigns)  # variants are compared among themselves only
+    n = len(campaigns) + sum(len(s.variants) for s in sweeps)
+    in_sweeps = f" ({n - len(campaigns)} of them variants of {len(sweeps)} sweep{'s' if len(sweeps) != 1 else ''})" \
+        if sweeps else ""
     doc: list[Block] = [Heading("waiter report", 1),
-                        Paragraph(f"{len(campaigns)} campaign folder{'s' if len(campaigns) != 1 else ''} under "
+                        Paragraph(f"{n} campaign folder{'s' if n != 1 else ''}{in_sweeps} under "
                                   f"`{Path(root).resolve()}`, reported {date}."),
                         overview(campaigns)]
     placed: set[int] = set()
@@ -108,6 +115,12 @@ def report_document(root: Path, campaigns: list[Campaign]) -> list[Block]:
         doc.append(Heading("Other campaigns", 1))
         for c in others:
             doc += campaign_section(c)
+    if sweeps:
+        doc.append(Heading("Sweeps", 1))
+        for s in sweeps:
+            doc += [Heading(f"Sweep {s.name}", 2), *sweep_blocks(s)]
+            for _, c in s.variants:
+                doc += campaign_section(c, level=3)
     return doc
 
 

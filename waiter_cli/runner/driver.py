@@ -5,10 +5,12 @@ The runner owns the folder: ``run_campaign`` called from Python leaves the same 
 ``waiter run campaign``; the CLI only prints. A killed campaign keeps every committed trial; re-running the same command resumes and
 skips them. A changed campaign (different fingerprint) is refused unless ``fresh``. SIGINT
 and SIGTERM stop a campaign within a second or two, keeping every row (see :mod:`.interrupts`).
+``run_many`` runs several campaigns (a sweep's variants) through one backend.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 from collections.abc import Callable
@@ -38,22 +40,33 @@ class RunInfo:
 
 
 def campaign_dir(out_root: Path, resolved: Resolved) -> Path:
+    """``out_root/<name>``; a sweep's variant is named ``<sweep>/<variant>``, so its folder is
+    ``out_root/<sweep>/<variant>``."""
     out_root = Path(out_root)
     if out_root.exists() and not out_root.is_dir():
         raise UserError(f"--out {out_root}: is a file, expected a folder for results")
     return out_root / resolved.campaign.name
 
 
-def prepare(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
-    fp = resolved.fingerprint()
+def check_folder(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
+    """Refuse ``out_dir`` when it holds results of another version of the campaign (unless
+    ``fresh``), or a sweep (``sweep.json``) where a single campaign would write."""
+    if resolved.variant is None and (out_dir / "sweep.json").exists():
+        raise UserError(f"{out_dir}: holds the variants of a sweep called {resolved.campaign.name!r}; "
+                        f"choose another --out for campaign {resolved.campaign.name!r}")
     db_path = out_dir / "trials.db"
     if db_path.exists() and not fresh:
         with ResultsStore(db_path) as store:
             old = store.get_meta("fingerprint")
-        if old is not None and old != fp:
+        if old is not None and old != resolved.fingerprint():
             raise UserError(f"{out_dir}: holds results of a different version of campaign "
                             f"{resolved.campaign.name!r} (the campaign, scenario or parameters changed); "
                             f"re-run with --fresh to discard them, or choose another --out")
+
+
+def prepare(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
+    check_folder(out_dir, resolved, fresh)
+    db_path = out_dir / "trials.db"
     if fresh:
         for name in OUTPUTS:
             p = out_dir / name
@@ -63,7 +76,7 @@ def prepare(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
                 p.unlink()
     out_dir.mkdir(parents=True, exist_ok=True)
     with ResultsStore(db_path) as store:
-        store.set_meta("fingerprint", fp)
+        store.set_meta("fingerprint", resolved.fingerprint())
     (out_dir / "campaign.yaml").write_text(yaml.safe_dump(resolved.as_dict(), sort_keys=False))
 
 
@@ -87,50 +100,78 @@ def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None,
     The first SIGINT or SIGTERM stops the backend (running trials are terminated), keeps
     every committed row, writes the folder for the rows so far and raises
     :class:`~waiter_cli.errors.Interrupted`; running the same campaign again resumes."""
+    return run_many([resolved], out_root, workers, fresh,
+                    on_start=(lambda _, total, done: on_start(total, done)) if on_start else None,
+                    on_row=(lambda _, row: on_row(row)) if on_row else None,
+                    backend=backend, backend_options=backend_options)[0]
+
+
+def run_many(campaigns: list[Resolved], out_root: Path, workers: int | None = None, fresh: bool = False,
+             on_start: Callable[[int, int, dict[str, int]], None] | None = None,
+             on_row: Callable[[int, dict], None] | None = None, backend: str = "local",
+             backend_options: dict | None = None, log_path: Path | None = None) -> list[RunInfo]:
+    """Run several campaigns (a sweep's variants) through ONE backend: every folder is
+    checked before anything is written, then the pending (campaign, trial) jobs of all of
+    them are submitted at once (campaign by campaign), so the workers stay busy across
+    campaign boundaries; each row is committed to its campaign's store as it finishes, and
+    every folder is written at the end (after an interrupt too). ``on_start(k, total, done)``
+    and ``on_row(k, row)`` name the campaign by its index; ``log_path`` (default: the first
+    campaign's ``worker.log``) gets the workers' C-level output. Interrupts as
+    :func:`run_campaign` (the Interrupted counts every campaign's rows)."""
     from waiter_cli.campaigns.registry import get_kind
     from waiter_cli.runner.backends import make_backend
 
-    out_dir = campaign_dir(out_root, resolved)
-    kind = get_kind(resolved.campaign.kind)
-    total = resolved.campaign.trials
-    options = {"workers": workers, "log_path": str(out_dir / "worker.log"),
-               "fresh_process": kind.fresh_process, **(backend_options or {})}
+    dirs = [campaign_dir(out_root, r) for r in campaigns]
+    fresh_process = any(get_kind(r.campaign.kind).fresh_process for r in campaigns)
+    options = {"workers": workers, "log_path": str(log_path or dirs[0] / "worker.log"),
+               "fresh_process": fresh_process, **(backend_options or {})}
     runner = make_backend(backend, **options)  # a bad backend or scheduler is refused before anything is written
+    totals = [r.campaign.trials for r in campaigns]
     try:
-        prepare(out_dir, resolved, fresh)
+        for d, r in zip(dirs, campaigns):
+            check_folder(d, r, fresh)  # every folder before any is written
+        for d, r in zip(dirs, campaigns):
+            prepare(d, r, fresh)
         with StopOnSignal() as stop:
-            with ResultsStore(out_dir / "trials.db") as store:
-                done = store.done()
-                pending = [i for i in range(total) if i not in done]
-                if on_start:
-                    finished = [r["status"] for r in store.rows() if r["trial"] < total]
-                    on_start(total, {s: finished.count(s) for s in ("pass", "fail", "error")})
-                if pending:
-                    _run_pending(runner, resolved, pending, out_dir, store, on_row, stop)
-                rows = [r for r in store.rows() if r["trial"] < total]
-            summary = write_outputs(out_dir, resolved.as_dict(), rows, total)  # after an interrupt too
+            with contextlib.ExitStack() as stack:
+                stores = [stack.enter_context(ResultsStore(d / "trials.db")) for d in dirs]
+                jobs, skipped = [], []
+                for k, (store, total) in enumerate(zip(stores, totals)):
+                    done = store.done()
+                    pending = [i for i in range(total) if i not in done]
+                    skipped.append(total - len(pending))
+                    if on_start:
+                        finished = [r["status"] for r in store.rows() if r["trial"] < total]
+                        on_start(k, total, {s: finished.count(s) for s in ("pass", "fail", "error")})
+                    jobs += [(k, i) for i in pending]
+                if jobs:
+                    _run_pending(runner, campaigns, jobs, dirs, stores, on_row, stop)
+                rows = [[r for r in store.rows() if r["trial"] < total] for store, total in zip(stores, totals)]
+            infos = [RunInfo(d, total, skip, rs, write_outputs(d, r.as_dict(), rs, total))  # after an interrupt too
+                     for d, r, total, skip, rs in zip(dirs, campaigns, totals, skipped, rows)]
     finally:
         runner.close()
     if stop.stopped:
-        raise Interrupted(stop.signum, len(rows), total)
-    return RunInfo(out_dir, total, total - len(pending), rows, summary)
+        raise Interrupted(stop.signum, sum(len(rs) for rs in rows), sum(totals))
+    return infos
 
 
-def _run_pending(runner, resolved: Resolved, pending: list[int], out_dir: Path, store: ResultsStore,
-                 on_row: Callable[[dict], None] | None, stop: StopOnSignal) -> None:
-    """Commit each finished trial until the backend is done or a signal stops it. Signals
+def _run_pending(runner, campaigns: list[Resolved], jobs: list[tuple[int, int]], dirs: list[Path],
+                 stores: list[ResultsStore], on_row: Callable[[int, dict], None] | None, stop: StopOnSignal) -> None:
+    """Commit each finished job until the backend is done or a signal stops it. Signals
     raise only while armed (waiting for the backend); a commit is held, never cut."""
-    finished = runner.run(resolved, pending)
+    finished = runner.run_jobs([(campaigns[k], i) for k, i in jobs])
     try:
         try:
             stop.arm()
-            for i, row, artifacts in finished:
+            for j, row, artifacts in finished:
+                k, i = jobs[j]
                 with stop.held():
-                    if i < resolved.campaign.keep_artifacts:
-                        save_artifacts(out_dir, i, artifacts)
-                    store.add(row)
+                    if i < campaigns[k].campaign.keep_artifacts:
+                        save_artifacts(dirs[k], i, artifacts)
+                    stores[k].add(row)
                 if on_row:
-                    on_row(row)
+                    on_row(k, row)
         finally:
             stop.disarm()
     except Stop:

@@ -40,10 +40,10 @@ class RunProgress:
             t = self.totals
             self.bars.update(self.overall, advance=advance, p=t["pass"], f=t["fail"], e=t["error"])
 
-    def campaign(self, label: str, position: str = "") -> tuple[Callable, Callable]:
+    def campaign(self, label: str, position: str = "", say_resuming: bool = True) -> tuple[Callable, Callable]:
         """Callbacks ``on_start(total, done)`` and ``on_row(row)`` for one campaign's bar;
         ``position`` (e.g. ``2/5``) goes into the overall bar's title."""
-        if self.overall is not None:
+        if self.overall is not None and position:
             self.bars.update(self.overall, description=f"{self.title}: campaign {position} {label}".rstrip())
         counts = {"pass": 0, "fail": 0, "error": 0}
         task = None
@@ -51,7 +51,7 @@ class RunProgress:
         def on_start(total: int, done: dict[str, int]) -> None:
             nonlocal task
             skipped = sum(done.values())
-            if skipped:
+            if skipped and say_resuming:
                 which = f" {label}" if self.overall is not None else ""
                 self.console.print(f"resuming{which}: {skipped} of {total} trials already done")
             counts.update(done)
@@ -66,5 +66,37 @@ class RunProgress:
             self.totals[row["status"]] += 1
             self.bars.update(task, advance=1, p=counts["pass"], f=counts["fail"], e=counts["error"])
             self._update_overall(1)
+
+        return on_start, on_row
+
+    def variants(self, names: list[str], per_variant_bars: int = 12) -> tuple[Callable, Callable]:
+        """Callbacks ``on_start(k, total, done)`` and ``on_row(k, row)`` for the driver's
+        ``run_many`` over a sweep's variants ``names``: the overall bar (give ``total``), one
+        bar per variant when there are at most ``per_variant_bars`` of them, and one
+        "resuming" line for all variants."""
+        bars = [self.campaign(n, say_resuming=False) for n in names] if len(names) <= per_variant_bars else None
+        resumed = {"trials": 0, "total": 0, "complete": 0}
+
+        def on_start(k: int, total: int, done: dict[str, int]) -> None:
+            n = sum(done.values())
+            resumed["trials"] += n
+            resumed["total"] += total
+            resumed["complete"] += n >= total
+            if bars is not None:
+                bars[k][0](total, done)
+            else:
+                for s, v in done.items():
+                    self.totals[s] += v
+                self._update_overall(n)
+            if k == len(names) - 1 and resumed["trials"]:
+                self.console.print(f"resuming: {resumed['trials']} of {resumed['total']} trials already done "
+                                   f"({resumed['complete']} of {len(names)} variants complete)")
+
+        def on_row(k: int, row: dict) -> None:
+            if bars is not None:
+                bars[k][1](row)
+            else:
+                self.totals[row["status"]] += 1
+                self._update_overall(1)
 
         return on_start, on_row

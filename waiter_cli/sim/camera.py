@@ -6,8 +6,8 @@ principal point is the image centre (W/2, H/2) and f = W / 2 / tan(hfov / 2); so
 pixel (r, c) is ((c + 0.5 - W/2) / f, (r + 0.5 - H/2) / f, 1). PyBullet's (OpenGL) camera
 looks along -z with y up, and its matrices are column-major; both are converted here.
 
-Noise (``DepthNoise``): axial Gaussian along the pixel's ray, sigma(z) = sigma0 + k (z - z0)^2
-(sigma0 below z0), then optional disparity quantisation: 1/z rounded to a step of
+Noise (``DepthNoise``): axial Gaussian along the pixel's ray, sigma(z) = scale (sigma0 + k (z - z0)^2)
+(scale sigma0 below z0), then optional disparity quantisation: 1/z rounded to a step of
 ``quantisation`` (so the depth step is about quantisation * z^2 m).
 """
 
@@ -75,7 +75,7 @@ def _column_major(m: np.ndarray) -> list[float]:
 
 def sigma_of_z(z: np.ndarray, noise: DepthNoise) -> np.ndarray:
     dz = np.maximum(np.asarray(z) - noise.z0, 0.0)
-    return noise.sigma0 + noise.k * dz * dz
+    return noise.scale * (noise.sigma0 + noise.k * dz * dz)
 
 
 def apply_depth_noise(z: np.ndarray, noise: DepthNoise, rng: np.random.Generator) -> np.ndarray:

@@ -42,6 +42,7 @@ class Manipulation(CampaignKind):
     default_profile = "default"
     fresh_process = True  # OMPL's global RNG is seeded once per process, before any OMPL object
     params_model = ManipulationCampaignParams
+    key_metrics = ("plan_s", "plan_length_rad", "max_tilt_deg", "left_handle_err_mm")
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):
         return make_params(profile, overrides, load)

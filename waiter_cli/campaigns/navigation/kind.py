@@ -110,6 +110,7 @@ class Navigation(CampaignKind):
     description = "drive to the same goal repeatedly (thesis Table 7)"
     profiles = tuple(PROFILES)
     default_profile = "safe"
+    key_metrics = ("pos_error_mm", "yaw_error_rad", "nav_time_s", "max_speed")
     params_model = NavigationParams
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):

@@ -37,6 +37,7 @@ class Perception(CampaignKind):
     description = "tray handle detection in the depth cloud (thesis Table 5)"
     profiles = tuple(PROFILES)
     default_profile = "default"
+    key_metrics = ("left_err_3d_mm", "right_err_3d_mm")
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None,
                     load=None) -> PerceptionCampaignParams:

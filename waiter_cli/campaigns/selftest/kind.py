@@ -1,7 +1,8 @@
 """``selftest``: a robot-free kind that checks the runner itself (seeds, crashes, resume).
 
 Each trial draws numbers from its seeded streams; parameters make chosen trials raise,
-kill their worker, or sleep, and ``log_file`` records every execution (for resume tests).
+kill their worker, or sleep, and ``log_file`` records every execution (for resume tests):
+one line ``<parent pid> <trial> <pid> <campaign name>`` per trial run.
 """
 
 from __future__ import annotations
@@ -29,12 +30,13 @@ class Selftest(CampaignKind):
     name = "selftest"
     description = "runner self-check: seeded draws, chosen trials raise or crash"
     params_model = SelftestParams
+    key_metrics = ("draw_a", "draw_b")
 
     def run_trial(self, ctx: TrialContext) -> TrialResult:
         p: SelftestParams = ctx.params
         if p.log_file:
             with open(p.log_file, "a") as fh:
-                fh.write(f"{os.getppid()} {ctx.trial}\n")
+                fh.write(f"{os.getppid()} {ctx.trial} {os.getpid()} {ctx.resolved.campaign.name}\n")
         if p.sleep_s:
             time.sleep(p.sleep_s)
         if ctx.trial in p.raise_on:

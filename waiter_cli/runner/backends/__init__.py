@@ -1,8 +1,10 @@
 """Where trials run: one small interface, one module per backend.
 
-A backend takes a resolved campaign and the trial indices still to run and yields
-``(trial, row, artifacts)`` as trials finish, in any order; a trial that raised, timed out
-or lost its process comes back as an ``error`` row (never an exception). The driver keeps
+A backend takes *jobs*, (resolved campaign, trial index) pairs, possibly of several
+campaigns (a sweep's variants share one pool or cluster), and yields ``(job index, row,
+artifacts)`` as trials finish, in any order (``run_jobs``; ``run(resolved, trials)`` is the
+one-campaign form, yielding trial indices); a trial that raised, timed out or lost its
+process comes back as an ``error`` row (never an exception). The driver keeps
 the store, resume, fingerprint, progress and outputs for every backend. New backend: a
 module here with a class implementing :class:`Backend`, and a line in :data:`BACKENDS`.
 
@@ -36,12 +38,18 @@ from typing import Protocol
 from waiter_cli.config.resolved import Resolved
 from waiter_cli.errors import UserError
 
-Finished = tuple[int, dict, dict]  # (trial index, row, artifacts)
+Finished = tuple[int, dict, dict]  # (trial index, or job index for run_jobs; row; artifacts)
+Job = tuple[Resolved, int]  # (campaign, trial index)
 
 
 class Backend(Protocol):
+    def run_jobs(self, jobs: Sequence[Job]) -> Iterator[Finished]:
+        """Run ``jobs`` (in this order as far as workers allow); yield each by its index in
+        ``jobs`` as it finishes."""
+
     def run(self, resolved: Resolved, trials: Sequence[int]) -> Iterator[Finished]:
-        """Run ``trials``; yield each as it finishes."""
+        """Run ``trials`` of one campaign; yield each by its trial index as it finishes
+        (:func:`one_campaign`)."""
 
     def close(self) -> None:
         """Stop everything still running, at once, without waiting for it, and free the
@@ -60,3 +68,10 @@ def make_backend(name: str, **options) -> Backend:
         raise UserError(f"--backend: unknown backend {name!r} (known: {', '.join(sorted(BACKENDS))})")
     module, cls = BACKENDS[name].split(":")
     return getattr(importlib.import_module(module), cls)(**options)
+
+
+def one_campaign(backend: Backend, resolved: Resolved, trials: Sequence[int]) -> Iterator[Finished]:
+    """``backend.run_jobs`` for the trials of one campaign, yielding trial indices."""
+    trials = list(trials)
+    for j, row, artifacts in backend.run_jobs([(resolved, i) for i in trials]):
+        yield trials[j], row, artifacts

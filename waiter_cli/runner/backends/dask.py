@@ -2,7 +2,8 @@
 running scheduler (``--scheduler tcp://HOST:PORT`` or ``DASK_SCHEDULER_ADDRESS``), e.g. one
 whose workers are Slurm jobs (docs/cluster.md).
 
-- One task per trial, key ``waiter-<campaign fingerprint>-<trial:05d>``, ``pure=False``. Each
+- One task per trial (of every variant of a sweep, all submitted at once), key
+  ``waiter-<campaign fingerprint>-<trial:05d>``, ``pure=False``. Each
   task carries the campaign (resolved, with the contents of the kind's input files, pickled
   and compressed: a few kB, ~10 kB with a navigation map); a shared dependency task would be
   smaller but makes the scheduler keep every trial on the worker holding it.
@@ -38,7 +39,7 @@ CONNECT_TIMEOUT_S = 5
 CLOSE_TIMEOUT_S = 2
 ADDRESS = re.compile(r"(?:(tcp|tls)://)?(\[[0-9A-Fa-f:]+\]|[A-Za-z0-9_.-]+):(\d{1,5})")
 
-# on a worker: child processes not running a trial, and those running one by (campaign tag, trial)
+# on a worker: child processes not running a trial, and those running one by (run tag, trial, thread)
 _lock = threading.Lock()
 _idle: list = []
 _running: dict[tuple[str, int], object] = {}
@@ -63,11 +64,12 @@ def run_trial(payload: bytes, trial: int, seed: int, timeout: float, log_path: s
               one_shot: bool, tag: str) -> tuple[dict, dict]:
     """The trial task: ``trial`` in a child process of this worker; (row, artifacts)."""
     proc = _take_child()
-    _running[(tag, trial)] = proc
+    key = (tag, trial, threading.get_ident())  # a sweep runs trial i of several variants at once
+    _running[key] = proc
     try:
         result = proc.run(payload, trial, seed, timeout, log_path, one_shot)
     finally:
-        _running.pop((tag, trial), None)
+        _running.pop(key, None)
         with _lock:
             _idle.append(proc)
     if proc.aborted:  # killed by abort_trials, not by the trial: not a row; the scheduler drops the
@@ -82,7 +84,7 @@ def abort_trials(tag: str) -> int:
     """Run on every worker by ``close()``: kill the child processes of this campaign's running
     trials (their tasks are cancelled), so the workers are free, or can shut down, at once."""
     n = 0
-    for (t, _), proc in list(_running.items()):
+    for (t, *_), proc in list(_running.items()):
         if t == tag:
             proc.kill()
             n += 1
@@ -192,28 +194,37 @@ class DaskBackend:
             print(f"dask dashboard: {self.cluster.dashboard_link}", file=sys.stderr)
 
     def run(self, resolved: Resolved, trials: Sequence[int]) -> Iterator[tuple[int, dict, dict]]:
+        from waiter_cli.runner.backends import one_campaign
+
+        return one_campaign(self, resolved, trials)
+
+    def run_jobs(self, jobs: Sequence[tuple[Resolved, int]]) -> Iterator[tuple[int, dict, dict]]:
         from distributed import KilledWorker, as_completed
 
         from waiter_cli.runner.backends.subproc import make_payload
         from waiter_cli.runner.worker import error_row
 
-        if not trials:
+        if not jobs:
             return
         if self.client is None:
-            self.start_local_cluster(max(1, min(self.workers, len(trials))))
+            self.start_local_cluster(max(1, min(self.workers, len(jobs))))
         client = self.client
-        fp = resolved.fingerprint()
-        self.tag = f"waiter-{fp}-{os.getpid()}-{id(self):x}"  # this run's trials, for abort_trials
-        seed, timeout = resolved.campaign.seed, resolved.campaign.trial_timeout_s
-        payload = make_payload(resolved)  # in every task: no shared dependency to pin tasks to one worker
-        index = {}
-        for i in trials:
-            fut = client.submit(run_trial, payload, i, seed, timeout, self.log_path, self.fresh_process, self.tag,
-                                key=f"waiter-{fp}-{i:05d}", pure=False)
-            index[fut.key] = i
+        self.tag = f"waiter-{os.getpid()}-{id(self):x}"  # this run's trials, for abort_trials
+        payloads: dict[int, tuple[str, bytes]] = {}  # one per campaign, in every task of it (no shared dependency
+        index = {}  # to pin tasks to one worker)
+        for j, (resolved, i) in enumerate(jobs):
+            if id(resolved) not in payloads:
+                payloads[id(resolved)] = resolved.fingerprint(), make_payload(resolved)
+            fp, payload = payloads[id(resolved)]
+            c = resolved.campaign
+            fut = client.submit(run_trial, payload, i, c.seed, c.trial_timeout_s, self.log_path, self.fresh_process,
+                                self.tag, key=f"waiter-{fp}-{i:05d}", pure=False)
+            index[fut.key] = j
             self.futures.append(fut)
         for fut in as_completed(self.futures, loop=client.loop):
-            i = index[fut.key]
+            j = index[fut.key]
+            resolved, i = jobs[j]
+            seed = resolved.campaign.seed
             artifacts = {}
             try:
                 row, artifacts = fut.result()
@@ -225,7 +236,7 @@ class DaskBackend:
             except Exception as exc:  # e.g. a worker whose waiter cannot run the task
                 row = error_row(i, seed, "worker", _one_line(exc))
             fut.release()
-            yield i, row, artifacts
+            yield j, row, artifacts
         self.close()
 
     def close(self) -> None:

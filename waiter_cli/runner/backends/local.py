@@ -33,15 +33,18 @@ class LocalBackend:
         self.pool = None
 
     def run(self, resolved: Resolved, trials: Sequence[int]) -> Iterator[tuple[int, dict, dict]]:
+        from waiter_cli.runner.backends import one_campaign
+
+        return one_campaign(self, resolved, trials)
+
+    def run_jobs(self, jobs: Sequence[tuple[Resolved, int]]) -> Iterator[tuple[int, dict, dict]]:
         import multiprocessing
 
         from pebble import ProcessExpired, ProcessPool
 
-        if not trials:
+        if not jobs:
             return
-        n = max(1, min(self.workers, len(trials)))
-        timeout = resolved.campaign.trial_timeout_s
-        seed = resolved.campaign.seed
+        n = max(1, min(self.workers, len(jobs)))
         if os.name == "posix":  # started now: starting it later would unblock SIGINT again
             from multiprocessing import resource_tracker
 
@@ -50,7 +53,8 @@ class LocalBackend:
             self.pool = ProcessPool(max_workers=n, max_tasks=1 if self.fresh_process else 0,
                                     context=multiprocessing.get_context("spawn"),
                                     initializer=init_worker, initargs=(self.log_path,))
-            futures = {self.pool.schedule(run_one, args=(resolved, i), timeout=timeout): i for i in trials}
+            futures = {self.pool.schedule(run_one, args=(resolved, i), timeout=resolved.campaign.trial_timeout_s): j
+                       for j, (resolved, i) in enumerate(jobs)}
         pending = set(futures)
         while pending:
             try:
@@ -58,7 +62,9 @@ class LocalBackend:
             except FutureTimeout:
                 continue  # nothing finished yet: back in Python, where a signal handler can run
             pending.discard(finished)
-            i = futures[finished]
+            j = futures[finished]
+            resolved, i = jobs[j]
+            seed, timeout = resolved.campaign.seed, resolved.campaign.trial_timeout_s
             artifacts = {}
             try:
                 row, artifacts = finished.result()
@@ -68,7 +74,7 @@ class LocalBackend:
                 row = error_row(i, seed, "worker", f"worker process died (exit code {exc.exitcode})")
             except Exception as exc:  # e.g. an unpicklable result
                 row = error_row(i, seed, "worker", f"{type(exc).__name__}: {exc}")
-            yield i, row, artifacts
+            yield j, row, artifacts
 
     def close(self) -> None:
         """Stop the pool now: after ``run`` is exhausted nothing is left to wait for, and
