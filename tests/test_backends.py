@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from typer.testing import CliRunner
 
-from waiter_cli.cli import app
+from helpers import rows_without_timing as rows, run
+
 from waiter_cli.paths import REPO_ROOT
 
 SELFTEST = """\
@@ -32,16 +32,6 @@ seed: 11
 trial_timeout_s: {timeout}
 params: {params}
 """
-
-
-def run(*args):
-    return CliRunner().invoke(app, ["run", "campaign", *args])
-
-
-def rows(path: Path) -> list[dict]:
-    """trials.csv without the timing columns (they end in _s)."""
-    with open(path) as fh:
-        return [{k: v for k, v in r.items() if not k.endswith("_s")} for r in csv.DictReader(fh)]
 
 
 def selftest(write_yaml, trials=8, params="{crash_on: [3], raise_on: [5]}", timeout=60, name="st.yaml"):

@@ -9,11 +9,8 @@ import sqlite3
 import subprocess
 import sys
 import time
-from pathlib import Path
 
-from typer.testing import CliRunner
-
-from waiter_cli.cli import app
+from helpers import rows_without_timing, run
 
 CAMPAIGN = """\
 name: st
@@ -23,15 +20,6 @@ trials: {trials}
 seed: 11
 params: {params}
 """
-
-
-def run(*args):
-    return CliRunner().invoke(app, ["run", "campaign", *args])
-
-
-def rows_without_timing(path: Path) -> list[dict]:
-    with open(path) as fh:
-        return [{k: v for k, v in r.items() if not k.endswith("_s")} for r in csv.DictReader(fh)]
 
 
 def campaign(write_yaml, trials=6, params="{}", name="c.yaml"):

@@ -5,7 +5,6 @@ backend, and the report's comparison."""
 
 from __future__ import annotations
 
-import csv
 import json
 import os
 import signal
@@ -18,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from typer.testing import CliRunner
 
-from waiter_cli.cli import app
+from helpers import cli, rows_without_timing as rows
+
 from waiter_cli.config.sweep import parse_sweep, value_text
 
 SWEEP = """\
@@ -34,16 +33,6 @@ sweep:
   params.fail_above: [0.3, 0.6, 0.9]
 """
 VARIANTS = ["fail_above=0.3", "fail_above=0.6", "fail_above=0.9"]
-
-
-def cli(*args):
-    return CliRunner().invoke(app, [str(a) for a in args])
-
-
-def rows(path: Path) -> list[dict]:
-    """trials.csv without the timing columns (they end in _s)."""
-    with open(path) as fh:
-        return [{k: v for k, v in r.items() if not k.endswith("_s")} for r in csv.DictReader(fh)]
 
 
 def executions(log: Path) -> list[tuple[str, int, int]]:
