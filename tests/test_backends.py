@@ -221,7 +221,7 @@ def test_interrupt_and_kill_leave_no_process_and_resume(tmp_path, write_yaml):
     cmd = [sys.executable, "-m", "waiter_cli", "run", "campaign", str(f), "--out", str(tmp_path), "--backend", "dask",
            "--workers", "2"]
     proc = _start(cmd, log, 2)  # two trials running (sleeping) in their children
-    assert len({line.split()[0] for line in log.read_text().splitlines()}) == 2  # on both workers at once
+    assert len({line.split()[2] for line in log.read_text().splitlines()}) == 2  # two trial children at once
     tree = descendants(proc.pid)
     t0 = time.monotonic()
     os.kill(proc.pid, signal.SIGINT)

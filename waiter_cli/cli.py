@@ -52,7 +52,7 @@ def run_campaign_cmd(
                                      "(repeatable; added to the file's expect:)"),
     junit: Optional[Path] = typer.Option(None, "--junit", help="write a JUnit XML report here (for CI)"),
     backend: str = typer.Option("local", "--backend", help="where trials run: local (a process pool here) or "
-                                "dask (a LocalCluster of --workers processes, or --scheduler's cluster)"),
+                                "dask (a LocalCluster of --workers workers, or --scheduler's cluster)"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="with --backend dask: a running Dask "
                                             "scheduler, tcp://HOST:PORT (default: env DASK_SCHEDULER_ADDRESS, "
                                             "else start a LocalCluster)"),

@@ -173,7 +173,9 @@ class DaskBackend:
             raise UserError(f"--scheduler {address}: {problem}")
 
     def start_local_cluster(self, n_workers: int) -> None:
-        """A LocalCluster on 127.0.0.1: ``n_workers`` processes of one thread each."""
+        """A LocalCluster on 127.0.0.1: ``n_workers`` one-thread workers inside this process (a
+        trial runs in a child process of its worker anyway, so worker processes would only add
+        their start-up: 0.5-0.9 s against ~0.05 s), talking TCP."""
         from distributed import Client, LocalCluster
 
         from waiter_cli.runner.interrupts import sigint_blocked
@@ -182,7 +184,7 @@ class DaskBackend:
         # processes born with SIGINT blocked (a Ctrl-C meanwhile reaches the driver once it is up),
         # then ignoring it (dask_setup)
         with sigint_blocked():
-            self.cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+            self.cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=False, protocol="tcp",
                                         host="127.0.0.1",
                                         scheduler_port=0, dashboard_address="127.0.0.1:0",
                                         worker_dashboard_address=None, scheduler_kwargs={"dashboard": self.dashboard},
