@@ -107,7 +107,6 @@ def _run_sweep(loaded, out: Path, workers, fresh: bool, junit: Optional[Path], b
 
     from waiter_cli.report.render import to_terminal
     from waiter_cli.runner.progress import RunProgress
-    from waiter_cli.runner.suite import junit_reports
     from waiter_cli.runner.sweep import run_sweep, sweep_code, sweep_dir
 
     sweep_dir(out, loaded)  # validates --out before any work
@@ -124,14 +123,21 @@ def _run_sweep(loaded, out: Path, workers, fresh: bool, junit: Optional[Path], b
     _print_outcomes(console, outcomes, label=lambda o: o.resolved.variant["variant"], wall=False)
     console.print(f"results: {root}/ (a folder per variant, sweep.json, comparison.md, plots/)", markup=False,
                   highlight=False)
+    _finish(console, outcomes, junit, sweep_code(outcomes), "the sweep's variants",
+            lambda o: o.resolved.variant["variant"])
+
+
+def _finish(console, outcomes, junit: Optional[Path], code: int, what: str, label) -> None:
+    """The end of a suite or sweep: the JUnit file, then exit with the worst code, naming who."""
+    from waiter_cli.runner.suite import junit_reports
+
     if junit is not None:
         from waiter_cli.runner.junit import write_junit
 
         console.print(f"junit: {write_junit(junit, junit_reports(outcomes))}", markup=False, highlight=False)
-    code = sweep_code(outcomes)
     if code:
-        typer.echo(f"exit {code}: the worst of the sweep's variants (" + ", ".join(
-            f"{o.resolved.variant['variant']} {o.code}" for o in outcomes if o.code) + ")", err=True)
+        typer.echo(f"exit {code}: the worst of {what} (" + ", ".join(
+            f"{label(o)} {o.code}" for o in outcomes if o.code) + ")", err=True)
         raise typer.Exit(code)
 
 
@@ -194,7 +200,7 @@ def run_suite_cmd(
     from rich.console import Console
 
     from waiter_cli.runner.progress import RunProgress
-    from waiter_cli.runner.suite import junit_reports, load_suite, run_suite, suite_code
+    from waiter_cli.runner.suite import load_suite, run_suite, suite_code
 
     loaded = load_suite(file, trials=trials)
     _check_junit_path(junit)
@@ -207,15 +213,7 @@ def run_suite_cmd(
     _print_outcomes(console, outcomes)
     if report is not None:
         console.print(f"report: {report}", markup=False, highlight=False)
-    if junit is not None:
-        from waiter_cli.runner.junit import write_junit
-
-        console.print(f"junit: {write_junit(junit, junit_reports(outcomes))}", markup=False, highlight=False)
-    code = suite_code(outcomes)
-    if code:
-        typer.echo(f"exit {code}: the worst of the suite's campaigns (" + ", ".join(
-            f"{o.name} {o.code}" for o in outcomes if o.code) + ")", err=True)
-        raise typer.Exit(code)
+    _finish(console, outcomes, junit, suite_code(outcomes), "the suite's campaigns", lambda o: o.name)
 
 
 @run_app.command("trial")

@@ -64,16 +64,21 @@ def check_folder(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
                             f"re-run with --fresh to discard them, or choose another --out")
 
 
+def remove_outputs(folder: Path, names) -> None:
+    """Delete the named files and folders of an earlier run (``--fresh``)."""
+    for name in names:
+        p = folder / name
+        if p.is_dir():
+            shutil.rmtree(p)
+        elif p.exists():
+            p.unlink()
+
+
 def prepare(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
     check_folder(out_dir, resolved, fresh)
     db_path = out_dir / "trials.db"
     if fresh:
-        for name in OUTPUTS:
-            p = out_dir / name
-            if p.is_dir():
-                shutil.rmtree(p)
-            elif p.exists():
-                p.unlink()
+        remove_outputs(out_dir, OUTPUTS)
     out_dir.mkdir(parents=True, exist_ok=True)
     with ResultsStore(db_path) as store:
         store.set_meta("fingerprint", resolved.fingerprint())

@@ -13,7 +13,6 @@ the variants' (:func:`waiter_cli.runner.expectations.worst`, as for suites).
 from __future__ import annotations
 
 import json
-import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -76,19 +75,14 @@ def run_sweep(loaded: LoadedSweep, out_root: Path, workers: int | None = None, f
     returns the outcomes (in variant order), the sweep's folder and the comparison table (for a
     terminal). An interrupt
     (``Interrupted``) propagates after every variant's folder is written."""
-    from waiter_cli.runner.driver import check_folder, run_many
+    from waiter_cli.runner.driver import check_folder, remove_outputs, run_many
 
     root = sweep_dir(out_root, loaded)
     check_root(root, loaded)
     for r in loaded.variants:  # a changed variant is refused before anything is written
         check_folder(root / r.variant["variant"], r, fresh)
     if fresh:
-        for name in ROOT_OUTPUTS:
-            p = root / name
-            if p.is_dir():
-                shutil.rmtree(p)
-            elif p.exists():
-                p.unlink()
+        remove_outputs(root, ROOT_OUTPUTS)
     write_sweep_json(root, sweep_doc(loaded))
     t0 = time.perf_counter()
     infos = run_many(loaded.variants, out_root, workers=workers, fresh=fresh, on_start=on_start, on_row=on_row,
