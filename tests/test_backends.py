@@ -19,23 +19,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from helpers import rows_without_timing as rows, run
+from helpers import rows_without_timing as rows, run, selftest_yaml
 
 from waiter_cli.paths import REPO_ROOT
 
-SELFTEST = """\
-name: st
-kind: selftest
-scenario: {{world: cafe, tray: null}}
-trials: {trials}
-seed: 11
-trial_timeout_s: {timeout}
-params: {params}
-"""
 
 
 def selftest(write_yaml, trials=8, params="{crash_on: [3], raise_on: [5]}", timeout=60, name="st.yaml"):
-    return write_yaml(name, SELFTEST.format(trials=trials, params=params, timeout=timeout))
+    return write_yaml(name, selftest_yaml(trials, params, extra=f"trial_timeout_s: {timeout}\n"))
 
 
 def free_port() -> int:

@@ -16,17 +16,11 @@ from pathlib import Path
 
 import pytest
 
+from helpers import selftest_yaml
+
 from waiter_cli.runner.store import read_rows
 
 TRIALS = 8
-CAMPAIGN = """\
-name: st
-kind: selftest
-scenario: {{world: cafe, tray: null}}
-trials: {trials}
-seed: 11
-params: {{sleep_s: {sleep}, log_file: '{log}'}}
-"""
 MESSAGE = re.compile(r"interrupted: (\d+) of (\d+) trials saved; run the same command to resume")
 
 
@@ -69,7 +63,7 @@ def _executions(log: Path) -> list[int]:
 def test_a_signal_stops_the_campaign_at_once_keeping_every_row_then_it_resumes(tmp_path, signum):
     log = tmp_path / "log.txt"
     f = tmp_path / "c.yaml"
-    f.write_text(CAMPAIGN.format(trials=TRIALS, sleep=1.5, log=log))
+    f.write_text(selftest_yaml(TRIALS, f"{{sleep_s: 1.5, log_file: '{log}'}}"))
     db = tmp_path / "out" / "st" / "trials.db"
     cmd = [sys.executable, "-m", "waiter_cli.cli", "run", "campaign", str(f), "--out", str(tmp_path / "out"),
            "--workers", "2"]
@@ -150,7 +144,7 @@ def test_workers_never_see_the_terminals_ctrl_c_not_even_while_starting(tmp_path
     """Ctrl-C goes to the whole foreground group; a worker still importing its modules must
     not die of it (a KeyboardInterrupt traceback, an error row): only the driver decides."""
     f = tmp_path / "c.yaml"
-    f.write_text(CAMPAIGN.format(trials=6, sleep=0, log=tmp_path / "log.txt"))
+    f.write_text(selftest_yaml(6, f"{{sleep_s: 0, log_file: '{tmp_path / 'log.txt'}'}}"))
     script = tmp_path / "under_fire.py"
     script.write_text(POOL_UNDER_FIRE)
     res = subprocess.run([sys.executable, str(script), str(f)], capture_output=True, text=True, timeout=120,

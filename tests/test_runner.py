@@ -10,20 +10,12 @@ import subprocess
 import sys
 import time
 
-from helpers import rows_without_timing, run
+from helpers import rows_without_timing, run, selftest_yaml
 
-CAMPAIGN = """\
-name: st
-kind: selftest
-scenario: {{world: cafe, tray: null}}
-trials: {trials}
-seed: 11
-params: {params}
-"""
 
 
 def campaign(write_yaml, trials=6, params="{}", name="c.yaml"):
-    return write_yaml(name, CAMPAIGN.format(trials=trials, params=params))
+    return write_yaml(name, selftest_yaml(trials, params))
 
 
 def test_same_seed_same_rows_any_worker_count(tmp_path, write_yaml):
@@ -72,7 +64,7 @@ def test_resume_skips_finished_trials(tmp_path, write_yaml):
 def test_changed_campaign_is_refused_unless_fresh(tmp_path, write_yaml):
     f = campaign(write_yaml, trials=2)
     assert run(str(f), "--out", str(tmp_path)).exit_code == 0
-    f.write_text(CAMPAIGN.format(trials=2, params="{fail_above: 0.1}"))
+    f.write_text(selftest_yaml(2, "{fail_above: 0.1}"))
     res = run(str(f), "--out", str(tmp_path))
     assert res.exit_code == 2 and "--fresh" in res.output
     res = run(str(f), "--out", str(tmp_path), "--fresh")

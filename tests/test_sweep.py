@@ -18,20 +18,15 @@ import numpy as np
 import pytest
 import yaml
 
-from helpers import cli, rows_without_timing as rows
+from helpers import cli, rows_without_timing as rows, selftest_yaml
 
 from waiter_cli.config.sweep import parse_sweep, value_text
 
-SWEEP = """\
-name: st
-kind: selftest
-scenario: {{world: cafe, tray: null}}
-trials: {trials}
-seed: 11
-params: {{log_file: '{log}', sleep_s: {sleep}}}
-sweep:
-  params.fail_above: [0.3, 0.6, 0.9]
-"""
+SWEEP_AXIS = "sweep:\n  params.fail_above: [0.3, 0.6, 0.9]\n"
+
+
+def sweep_yaml(trials: int, log: Path, sleep: float) -> str:
+    return selftest_yaml(trials, f"{{log_file: '{log}', sleep_s: {sleep}}}", extra=SWEEP_AXIS)
 VARIANTS = ["fail_above=0.3", "fail_above=0.6", "fail_above=0.9"]
 
 
@@ -131,7 +126,7 @@ def swept(tmp_path_factory):
     d = tmp_path_factory.mktemp("sweep")
     log = d / "log.txt"
     f = d / "st.yaml"
-    f.write_text(SWEEP.format(trials=4, log=log, sleep=0.05))
+    f.write_text(sweep_yaml(4, log, 0.05))
     logs = []
     for extra in (["--trials", "2"], []):
         res = cli("run", "campaign", f, "--out", d / "out", "--workers", "2", *extra)
@@ -162,9 +157,8 @@ def test_a_sweep_runs_every_variant_through_one_pool_into_its_own_folder(swept, 
     # the same rows as each variant run alone as a campaign (non-timing columns)
     for v in VARIANTS:
         single = tmp_path / f"{v}.yaml"
-        text = SWEEP.format(trials=4, log=tmp_path / "single.log", sleep=0.05).split("sweep:")[0]
-        text = text.replace("name: st", "name: single")
-        single.write_text(text.replace("sleep_s: 0.05}", f"sleep_s: 0.05, fail_above: {v.split('=')[1]}}}"))
+        single.write_text(selftest_yaml(4, f"{{log_file: '{tmp_path / 'single.log'}', sleep_s: 0.05, "
+                                        f"fail_above: {v.split('=')[1]}}}", name="single"))
         assert cli("run", "campaign", single, "--out", tmp_path / v, "--workers", "2").exit_code == 0
         assert rows(root / v / "trials.csv") == rows(tmp_path / v / "single" / "trials.csv")
     statuses = [[r["status"] for r in rows(root / v / "trials.csv")] for v in VARIANTS]
@@ -252,7 +246,7 @@ def test_ctrl_c_mid_sweep_keeps_every_variants_rows_and_resumes(tmp_path):
 
     log = tmp_path / "log.txt"
     f = tmp_path / "st.yaml"
-    f.write_text(SWEEP.format(trials=3, log=log, sleep=0.8))
+    f.write_text(sweep_yaml(3, log, 0.8))
     dbs = [tmp_path / "out" / "st" / v / "trials.db" for v in VARIANTS]
     cmd = [sys.executable, "-m", "waiter_cli.cli", "run", "campaign", str(f), "--out", str(tmp_path / "out"),
            "--workers", "2"]
