@@ -28,20 +28,18 @@ def write_csv(path: Path, rows: list[dict]) -> None:
 
 
 def _stats(values: list) -> dict:
-    """mean, median, min, max, p95 (linear interpolation, as numpy.percentile), std (sample,
-    n - 1; None for one value) and n of the finite numbers among ``values`` ({} if none)."""
-    vals = [v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)]
-    if not vals:
+    """mean, median, min, max, p95 (numpy's linear interpolation), std (sample, n - 1; None for
+    one value) and n of the finite numbers among ``values`` ({} if none)."""
+    import numpy as np
+
+    vals = np.array([v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)
+                     and math.isfinite(v)], dtype=float)
+    if not len(vals):
         return {}
-    vals.sort()
     n = len(vals)
-    mean = sum(vals) / n
-    pos = 0.95 * (n - 1)
-    lo = int(pos)
-    p95 = vals[lo] + (pos - lo) * (vals[min(lo + 1, n - 1)] - vals[lo])
-    std = math.sqrt(sum((v - mean) ** 2 for v in vals) / (n - 1)) if n > 1 else None
-    return {"mean": mean, "min": vals[0], "max": vals[-1], "median": vals[n // 2] if n % 2 else
-            0.5 * (vals[n // 2 - 1] + vals[n // 2]), "p95": p95, "std": std, "n": n}
+    return {"mean": float(vals.mean()), "min": float(vals.min()), "max": float(vals.max()),
+            "median": float(np.median(vals)), "p95": float(np.percentile(vals, 95)),
+            "std": float(vals.std(ddof=1)) if n > 1 else None, "n": n}
 
 
 GROUP_MAX_VALUES = 20  # a text column with more distinct values is not grouped (e.g. free text)
