@@ -100,6 +100,11 @@ def load_scenario(ref: str | dict, origin: Path, lines: dict | None = None) -> t
             world.object(scenario.tray.table)
         except KeyError:
             raise UserError(f"{path}: tray.table: world {world.name!r} has no object {scenario.tray.table!r}") from None
+        if scenario.tray.table_height is not None:
+            try:
+                world = world.with_surface_height(scenario.tray.table, scenario.tray.table_height)
+            except ValueError as exc:
+                raise UserError(f"{path}: tray.table_height: {exc}") from None
     return scenario, world
 
 

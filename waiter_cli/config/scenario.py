@@ -48,6 +48,16 @@ class TraySetup(Strict):
     table: str = Field("tray_table", description="name of the world table or box the tray stands on")
     pose: Pose2D = Pose2D(x=2.0, y=5.95, yaw=0.0)
     jitter: Jitter = Jitter()
+    table_height: float | None = Field(None, gt=0.2, le=1.5, description=(
+        "surface height (m) of the tray's table in this scenario instead of its table type's: a variant of the "
+        "table for workspace studies (the robot's map has the same table)"))
+
+    @model_serializer(mode="wrap")
+    def _unset_height_left_out(self, handler):
+        out = handler(self)
+        if self.table_height is None and isinstance(out, dict):
+            out.pop("table_height", None)  # scenarios without it dump (and fingerprint) as before
+        return out
 
 
 class DepthNoise(Strict):

@@ -119,6 +119,19 @@ class World(Strict):
                 return obj
         raise KeyError(name)
 
+    def with_surface_height(self, name: str, height: float) -> "World":
+        """A copy of this world in which table ``name`` has its surface at ``height`` (its own
+        table type ``<type>@<height>``; other tables of the type keep theirs). Boxes and
+        cylinders cannot be changed so."""
+        obj = self.object(name)
+        if not isinstance(obj, Table):
+            raise ValueError(f"{name!r} is not a table: only a table's height can be changed")
+        tt = self.table_types[obj.type].model_copy(update={"height": height - obj.pose.z})
+        TableType.model_validate(tt.model_dump())  # the top and the foot must still fit
+        key = f"{obj.type}@{height:.3f}"
+        objects = [o.model_copy(update={"type": key}) if o.name == name else o for o in self.objects]
+        return self.model_copy(update={"table_types": {**self.table_types, key: tt}, "objects": objects})
+
     def surface_height(self, name: str) -> float:
         """Height of the top surface of a table or box (where a tray is put)."""
         obj = self.object(name)
