@@ -7,6 +7,7 @@ transform and each pipeline stage (median over trials, in-process, one core).
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -46,6 +47,9 @@ def main() -> None:
           f"(min {min(walls) * 1000:.0f}, max {max(walls) * 1000:.0f})")
     for k, v in stages.items():
         print(f"  {k[:-2]:<10} {statistics.median(v) * 1000:7.1f} ms")
+    noise = cam.noise
+    print(f"  camera noise {noise.model}; frames per reading {resolved.campaign.params.get('pipeline', {}).get('readings', {})}"
+          f" (profile default: see perception/params.py); load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
-# Table 5 under more and less depth noise: the camera's axial noise sigma(z) scaled by 0.5, 1,
-# 2 and 4 (DepthNoise.scale: sigma0 and k together; 1 is the Xtion model of the scenario
-# `cafe`), for waiter's perception (`default`) and the thesis's (`thesis`): 8 variants x 10 trials.
+# Table 5 under more and less depth noise: the Xtion model's disparity and lateral noise sigmas
+# scaled by 0.5, 1, 2 and 4 (XtionNoise.scale; 1 is the model of the scenario `cafe`; the
+# quantisation, shadows and dropouts stay), for waiter's perception (`default`) and the
+# thesis's (`thesis`): 8 variants x 10 trials.
 name: sweep_depth_noise
 kind: perception
 description: handle detection as the depth noise grows, both perception profiles

@@ -17,11 +17,16 @@ sensors:
     hfov: 1.01229
     near: 0.08
     far: 5.0
-    noise: {model: axial_quadratic, sigma0: 0.0012, k: 0.0019, z0: 0.4}
+    # Xtion PRO LIVE: structured-light disparity noise, quantisation, shadows, edge and grazing
+    # dropouts, 0.5-5 m (waiter_cli/sim/xtion.py); the older model: {model: axial_quadratic,
+    # sigma0: 0.0012, k: 0.0019, z0: 0.4}
+    noise: {model: xtion}
   lidar:
     beams: 1081
     fov_deg: 270
     range_min: 0.05
     range_max: 30.0
-    noise: {model: gaussian, sigma: 0.01}
-  odometry: {slip_sigma: 0.01}
+    # Hokuyo (thesis Table 4, +-40 mm): sigma 0.02 m, no return beyond range, NaN on grazing hits
+    noise: {model: hokuyo, sigma: 0.02, max_incidence_deg: 80.0}
+  # wheel slip per step, and a per-trial systematic wheel-radius error (seeded)
+  odometry: {slip_sigma: 0.01, radius_sigma: 0.005}

@@ -135,7 +135,7 @@ def test_depth_cloud_tilted_view_is_exact(face_room):
 
 
 def test_depth_noise_matches_the_model(face_room):
-    setup = CameraSetup(width=320, height=240)  # default axial_quadratic model
+    setup = CameraSetup(width=320, height=240, noise=DepthNoise(model="axial_quadratic"))
     _, pts, T = _face_points(face_room, setup, np.random.default_rng(1))
     # the face is almost frontal: the axial (optical z) error is the x error in the world
     z = FACE_X - T[0, 3]
@@ -143,6 +143,27 @@ def test_depth_noise_matches_the_model(face_room):
     sigma = float(sigma_of_z(np.array([z]), setup.noise)[0])
     assert abs(off.mean()) < 4 * sigma / math.sqrt(len(off)) + 2e-4
     assert off.std() == pytest.approx(sigma, rel=0.1)  # rays off-axis are a little longer
+
+
+def test_xtion_on_a_rendered_face(face_room):
+    """The default (xtion) camera on the box face 1.98 m away: disparity noise and 1/8 px
+    quantisation (sigma ~ z^2 (0.07 px, step / sqrt(12)) / (f b)), the face's mean depth
+    unbiased, and no depth along the face's left edge (the projector's shadow side)."""
+    setup = CameraSetup(width=320, height=240)
+    assert setup.noise.model == "xtion"
+    frame, pts, T = _face_points(face_room, setup, np.random.default_rng(4))
+    exact, _, _ = _face_points(face_room, CameraSetup(width=320, height=240, noise=DepthNoise(model="none")))
+    z = FACE_X - T[0, 3]
+    fb = 580 * 0.075
+    sigma = z * z / fb * math.hypot(0.07, 0.125 / math.sqrt(12))
+    off = pts[:, 0] - FACE_X
+    assert abs(np.mean(off[np.abs(off) < 0.05])) < 1.5e-3  # quantised to ~11 mm steps, dithered by the noise
+    assert 0.6 * sigma < np.std(off[np.abs(off) < 0.05]) < 1.6 * sigma
+    assert frame.n_points < exact.n_points  # shadow, edge and grazing dropouts
+    seg = frame.segmentation == face_room.bodies["box"]
+    cols = np.flatnonzero(seg.any(axis=0))
+    left = seg[:, cols[0]] & ~np.isnan(exact.depth[:, cols[0]])
+    assert np.isnan(frame.depth[:, cols[0]][left]).mean() > 0.5
 
 
 def test_same_seed_same_cloud(face_room):

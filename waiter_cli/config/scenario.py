@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from pydantic import Field, model_serializer, model_validator
+from pydantic import Field, field_validator, model_serializer, model_validator
 
 from waiter_cli.config.base import Strict
 from waiter_cli.config.world import WorldObject
@@ -61,8 +61,9 @@ class TraySetup(Strict):
 
 
 class DepthNoise(Strict):
-    """Axial depth noise sigma(z) = scale * (sigma0 + k * (z - z0)^2) along the ray (Kinect/Xtion
-    class), plus optional disparity quantisation of the given step (m at 1 m depth, scaling with z^2).
+    """Axial depth noise sigma(z) = scale * (sigma0 + k * (z - z0)^2) along the ray (the
+    Kinect fit of Nguyen et al. 2012), plus optional disparity quantisation of the given
+    step (m at 1 m depth, scaling with z^2). ``model: none`` = an exact depth image.
 
     ``scale`` multiplies the whole sigma (for sweeps: ``scenario.sensors.camera.noise.scale``);
     at its default 1.0 it is left out of dumps, so campaign.yaml and the fingerprint of every
@@ -83,13 +84,79 @@ class DepthNoise(Strict):
         return out
 
 
+class XtionNoise(Strict):
+    """A structured-light (PrimeSense: Kinect v1 / Xtion PRO LIVE) depth sensor; see
+    :mod:`waiter_cli.sim.xtion` for the model and the published figures behind each default.
+
+    Depth comes from the disparity d = f b / z between the IR camera and the projector
+    (``baseline`` b along the optical x axis, projector at +b; ``focal_px`` f of the 640-px
+    IR image), measured with noise ``disparity_sigma_px`` and quantised to 1/``subpixel``
+    pixel; lateral noise shifts where each pixel samples the scene (``lateral_sigma_px``);
+    pixels the projector cannot light (its shadow), pixels whose correlation window spans a
+    depth edge and grazing surfaces return no depth, nor do depths outside
+    [``min_range``, ``max_range``]. ``scale`` multiplies both noise sigmas (sweeps)."""
+
+    model: Literal["xtion"] = "xtion"
+    baseline: float = Field(0.075, gt=0, description="projector - IR camera distance (m), projector at +x")
+    focal_px: float = Field(580.0, gt=0, description="IR camera focal length (px at 640 px width)")
+    subpixel: int = Field(8, ge=1, description="disparity measured in steps of 1/subpixel px")
+    disparity_sigma_px: float = Field(0.07, ge=0, description="disparity noise (px)")
+    lateral_sigma_px: float = Field(0.8, ge=0, description="lateral (image-plane) noise at normal incidence (px)")
+    edge_jump_px: float = Field(1.0, gt=0, description="disparity step between neighbours that is a depth edge (px)")
+    edge_px: int = Field(2, ge=0, description="pixels within this many of a depth edge may drop out")
+    edge_dropout: float = Field(0.6, ge=0, le=1, description="probability that such a pixel drops out")
+    shadow: bool = Field(True, description="no depth where the projector's pattern does not reach")
+    grazing_deg: tuple[float, float] = Field(
+        (70.0, 85.0), description="incidence angles (deg) between which the dropout probability ramps 0 -> 1")
+    min_range: float = Field(0.5, gt=0, description="nearer = no depth (m)")
+    max_range: float = Field(5.0, gt=0, description="farther = no depth (m)")
+    scale: float = Field(1.0, ge=0, allow_inf_nan=False, description="factor on both noise sigmas")
+
+    @model_validator(mode="after")
+    def _ranges(self):
+        if self.min_range >= self.max_range:
+            raise ValueError("min_range must be smaller than max_range")
+        lo, hi = self.grazing_deg
+        if not 0 <= lo < hi <= 90:
+            raise ValueError("grazing_deg: expected 0 <= start < end <= 90")
+        return self
+
+
+NOISE_MODELS = {"none": DepthNoise, "axial_quadratic": DepthNoise, "xtion": XtionNoise}
+
+
+class _NoiseTag(Strict):
+    model: Literal["none", "axial_quadratic", "xtion"]
+
+
 class CameraSetup(Strict):
     width: int = Field(640, ge=16, le=4096)
     height: int = Field(480, ge=12, le=4096)
     hfov: float = Field(1.01229, gt=0, lt=math.pi)
     near: float = Field(0.08, gt=0)
     far: float = Field(5.0, gt=0)
-    noise: DepthNoise = DepthNoise()
+    noise: DepthNoise | XtionNoise = Field(
+        default_factory=XtionNoise,
+        description="model: xtion (default), axial_quadratic or none; a mapping without `model` is "
+        "axial_quadratic if it names any of its parameters (YAML before xtion), else xtion")
+
+    @field_validator("noise", mode="wrap")
+    @classmethod
+    def _choose_model(cls, v, handler):
+        """A choice by ``model``, validated by that model's class (errors name its fields
+        directly: ``noise.scale``, not ``noise.xtion.scale``)."""
+        if not isinstance(v, dict):
+            return handler(v)
+        tag = v.get("model")
+        if tag is None:
+            tag = "axial_quadratic" if set(v) & {"sigma0", "k", "z0", "quantisation"} else "xtion"
+        else:
+            _NoiseTag.model_validate({"model": tag})
+        own = NOISE_MODELS[tag]
+        # a variant that switches model (``extends:`` merges mappings key by key) inherits the
+        # base's other-model keys: those are dropped, any other unknown key stays an error
+        foreign = {f for m in NOISE_MODELS.values() if m is not own for f in m.model_fields} - set(own.model_fields)
+        return own.model_validate({**{k: x for k, x in v.items() if k not in foreign}, "model": tag})
 
     @model_validator(mode="after")
     def _clip(self):
@@ -99,8 +166,16 @@ class CameraSetup(Strict):
 
 
 class RangeNoise(Strict):
-    model: Literal["none", "gaussian"] = "gaussian"
-    sigma: float = Field(0.01, ge=0, description="m; the datasheet's +-40 mm accuracy is about 3-4 sigma")
+    """Range errors of the scanner. ``hokuyo`` (default): the thesis's Hokuyo (Table 4, accuracy
+    +-40 mm, read as a 95 % bound: per-beam Gaussian sigma 0.02 m), no return where nothing is
+    within range (+inf) and an invalid beam (NaN, REP 117) where the beam meets the surface more
+    than ``max_incidence_deg`` from its normal (grazing hits) or its noisy range leaves
+    [range_min, range_max]. ``gaussian``: the same noise, every hit returned, clipped to the range."""
+
+    model: Literal["none", "gaussian", "hokuyo"] = "hokuyo"
+    sigma: float = Field(0.02, ge=0, description="m; Table 4's +-40 mm accuracy as a 2-sigma bound")
+    max_incidence_deg: float = Field(80.0, gt=0, le=90, description="hokuyo: hits at a larger angle from the "
+                                     "surface normal return nothing (NaN)")
 
 
 class LidarSetup(Strict):
@@ -119,9 +194,13 @@ class LidarSetup(Strict):
 
 
 class OdometryNoise(Strict):
-    """Each wheel's measured rotation is scaled by (1 + e), e ~ N(0, slip_sigma) per step."""
+    """Each wheel's measured rotation is scaled by (1 + e), e ~ N(0, slip_sigma) per step (slip),
+    and its travel by (1 + b), b ~ N(0, radius_sigma) drawn once per trial and wheel (a systematic
+    wheel-radius error: tyre wear and load; uncalibrated radii are known to a few tenths of a per
+    cent, Borenstein and Feng 1996)."""
 
     slip_sigma: float = Field(0.01, ge=0)
+    radius_sigma: float = Field(0.005, ge=0, description="relative sigma of each wheel's radius error per trial")
 
 
 class Sensors(Strict):

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .params import HandleParams
-from .stages import principal_axis
+from .stages import principal_axis, rectangle_axis
 
 
 @dataclass
@@ -71,15 +71,25 @@ def _centre(side_est: np.ndarray, across: np.ndarray, current: float, p: HandleP
     return current
 
 
-def _box_fit(v: np.ndarray, w: np.ndarray, p: HandleParams) -> tuple[float, float]:
-    """Centre of a rectangle size_v x size_w fitted to 2D points (nearest-side ICP)."""
+def _box_fit(v: np.ndarray, w: np.ndarray, p: HandleParams,
+             facing: tuple[float, float] | None = None) -> tuple[float, float]:
+    """Centre of a rectangle size_v x size_w fitted to 2D points (nearest-side ICP).
+
+    ``facing`` = (sign of v, sign of w) of the direction to the camera: only the two sides
+    whose outward normals face the camera can have points (a convex box shows no other),
+    so each point is put on one of those two. Without it, on any of the four -- and with
+    only two faces seen, the fit can lock onto the opposite pair, a full size off."""
     hv, hw = p.size_v / 2, p.size_w / 2
     min_side = max(5, int(np.ceil(p.min_side_fraction * len(v))))
     vc, wc = float(np.median(v)), float(np.median(w))
     for _ in range(p.box_iterations):
         dv, dw = v - vc, w - wc
-        dist = np.stack([np.abs(dv - hv), np.abs(dv + hv), np.abs(dw - hw), np.abs(dw + hw)], axis=1)
-        side = np.argmin(dist, axis=1)
+        if facing is None:
+            dist = np.stack([np.abs(dv - hv), np.abs(dv + hv), np.abs(dw - hw), np.abs(dw + hw)], axis=1)
+            side = np.argmin(dist, axis=1)
+        else:
+            sv, sw = facing
+            side = np.where(np.abs(dv - sv * hv) <= np.abs(dw - sw * hw), 0 if sv > 0 else 1, 2 if sw > 0 else 3)
         on_v = side < 2
         on_w = ~on_v
         v_est = np.where(side == 0, v - hv, v + hv)[on_v]
@@ -97,7 +107,8 @@ NO_POINTS = "no handle points"
 TOO_WIDE = "handle region too wide"
 
 
-def _fit_side(u: np.ndarray, v: np.ndarray, w: np.ndarray, s: float, p: HandleParams) -> _Side | str:
+def _fit_side(u: np.ndarray, v: np.ndarray, w: np.ndarray, s: float, p: HandleParams,
+              view: np.ndarray | None = None) -> _Side | str:
     """The handle at the end s (+1: +u, -1: -u) of the tray, or the reason it is missing."""
     su = s * u
     if len(su) < p.min_points:
@@ -123,23 +134,33 @@ def _fit_side(u: np.ndarray, v: np.ndarray, w: np.ndarray, s: float, p: HandlePa
     if len(cs) < p.min_points:  # short handle: use all of it
         cs = reg
     if p.cross_section == "box":
-        vc, wc = _box_fit(v[cs], w[cs], p)
+        facing = None
+        if view is not None:  # the camera in (u, v, w) of the tray frame
+            to_cam = view - np.array([float(su[cs].mean()) * s, float(np.median(v[cs])), float(np.median(w[cs]))])
+            facing = (1.0 if to_cam[1] >= 0 else -1.0, 1.0 if to_cam[2] >= 0 else -1.0)
+        vc, wc = _box_fit(v[cs], w[cs], p, facing)
     else:
         vc, wc = trimmed_mean(v[cs], p.trim), trimmed_mean(w[cs], p.trim)
     return _Side(end, vc, wc, float(su[cs].mean()), reg)
 
 
-def robust_fit(tray: np.ndarray, normal: np.ndarray, p: HandleParams) -> HandleFit:
-    """Handles in the tray frame u (long axis, towards +y), v = w x u, w = plane normal."""
+def robust_fit(tray: np.ndarray, normal: np.ndarray, p: HandleParams,
+               viewpoint: np.ndarray | None = None) -> HandleFit:
+    """Handles in the tray frame u (long axis, towards +y), v = w x u, w = plane normal.
+    ``viewpoint``: the camera's position in the cloud's frame (which handle faces it can see)."""
     w_ax = normal / np.linalg.norm(normal)
-    centre, u_ax = principal_axis(tray, w_ax)
+    centre, u_ax = (rectangle_axis if p.axis == "rectangle" else principal_axis)(tray, w_ax)
     empty = np.zeros((0, 3))
     sides: tuple[_Side | str, _Side | str] = (NO_POINTS, NO_POINTS)
     for it in range(2 if p.refine_axis else 1):
         v_ax = np.cross(w_ax, u_ax)
         d = tray - centre
         u, v, w = _dot(d, u_ax), _dot(d, v_ax), _dot(d, w_ax)
-        sides = (_fit_side(u, v, w, 1.0, p), _fit_side(u, v, w, -1.0, p))
+        view = None
+        if viewpoint is not None:
+            dc = np.asarray(viewpoint, dtype=float) - centre
+            view = np.array([dc @ u_ax, dc @ v_ax, dc @ w_ax])
+        sides = (_fit_side(u, v, w, 1.0, p, view), _fit_side(u, v, w, -1.0, p, view))
         if isinstance(sides[0], str) or isinstance(sides[1], str):
             break
         if it == 0 and p.refine_axis:

@@ -159,13 +159,27 @@ class HandleParams(Strict):
     refine_axis: bool = Field(
         True, description="re-estimate the long axis from the two handles' tabs before the final fit"
     )
+    axis: Literal["pca", "rectangle"] = Field(
+        "pca", description="first estimate of the tray's long axis: the principal axis of its points, or the long "
+        "side of the minimum-area rectangle around them (independent of how densely each part is seen)")
 
 
 class ReadingsParams(Strict):
-    """Number of clouds captured and averaged per estimate (the runner's job; see
-    :func:`waiter_cli.perception.pipeline.average_readings`)."""
+    """How many readings are averaged per estimate (``k``: the pipeline runs k times and
+    :func:`waiter_cli.perception.pipeline.average_readings` averages the handle points, as
+    the thesis did in integration), and how many depth frames of the still camera make one
+    reading's cloud (``frames``: fused per pixel by :func:`waiter_cli.perception.fusion.fuse_depth`,
+    the median of the frames that returned a depth there; a pixel needs ``min_valid`` of them)."""
 
     k: int = Field(1, ge=1)
+    frames: int = Field(1, ge=1, description="depth frames fused into each reading's cloud")
+    min_valid: int = Field(1, ge=1, description="frames that must return a depth at a pixel")
+
+    @model_validator(mode="after")
+    def _valid_frames(self) -> "ReadingsParams":
+        if self.min_valid > self.frames:
+            raise ValueError(f"readings min_valid {self.min_valid} > frames {self.frames}")
+        return self
 
 
 class PerceptionParams(Strict):
@@ -250,8 +264,11 @@ PROFILES: dict[str, dict[str, Any]] = {
             "min_points": 10,
             "max_width": 0.03,
             "refine_axis": True,
+            "axis": "rectangle",
         },
-        "readings": {"k": 1},
+        # three frames of the still camera fused per pixel (median of those with a depth):
+        # the Xtion's edge dropouts and noise differ from frame to frame, the scene does not
+        "readings": {"k": 1, "frames": 3, "min_valid": 1},
     },
 }
 

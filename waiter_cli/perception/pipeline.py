@@ -42,7 +42,9 @@ Stages (all parameters in :class:`~waiter_cli.perception.params.PerceptionParams
      The *cross-section centre* (v, w) comes from the handle points farther than
      ``end_exclude`` from the end (an end lip would bias it): a rectangle of the known
      cross-section (``size_v`` x ``size_w``) is fitted to them -- each point is assigned
-     to the nearest side, and each pair of opposite sides gives its coordinate of the
+     to the nearest side (of the two facing the camera when its position, ``viewpoint``,
+     is given: with only two faces seen the fit could otherwise lock onto the opposite
+     pair, a full size off), and each pair of opposite sides gives its coordinate of the
      centre as the trimmed mean of (coordinate -/+ half size); a coordinate whose sides
      hold too few points (``min_side_fraction``; e.g. the ends of tray2's bar) is the
      midpoint of the edges of the other sides' points, estimated like the outer end.
@@ -110,8 +112,11 @@ class HandleResult:
     n_readings: int = 1  # > 1 for an average_readings result
 
 
-def locate_handles(points: np.ndarray, params: PerceptionParams, rng: np.random.Generator) -> HandleResult:
-    """Run the pipeline on one cloud (N, 3) in base_footprint (NaN/inf rows are dropped).
+def locate_handles(points: np.ndarray, params: PerceptionParams, rng: np.random.Generator,
+                   viewpoint: np.ndarray | None = None) -> HandleResult:
+    """Run the pipeline on one cloud (N, 3) in base_footprint (NaN/inf rows are dropped);
+    ``viewpoint`` is the camera's position in that frame (the box fit then knows which faces
+    of a handle it can see), None = unknown.
     Never raises on bad data: an empty cloud or no admissible cluster give
     ``found=False, reason='no tray cluster'``; unseen handles give 'no handle points' or
     'handle region too wide'. Only a wrongly shaped array raises ValueError."""
@@ -157,7 +162,7 @@ def locate_handles(points: np.ndarray, params: PerceptionParams, rng: np.random.
         fit = outermost(tray)
     else:
         normal = plane.normal if plane is not None else np.array([0.0, 0.0, 1.0])
-        fit = robust_fit(tray, normal, params.handles)
+        fit = robust_fit(tray, normal, params.handles, viewpoint)
     res.timings_s["handles"] = clock() - t4
     res.handle_points = {"left": fit.left_points, "right": fit.right_points}
     res.n_points["left"] = len(fit.left_points)

@@ -227,6 +227,36 @@ def principal_axis(points: np.ndarray, normal: np.ndarray) -> tuple[np.ndarray, 
     return centre, axis
 
 
+def rectangle_axis(points: np.ndarray, normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(centroid, unit long axis of the minimum-area rectangle around the points projected
+    on the plane of ``normal``, oriented towards +y). Unlike the principal axis it does not
+    depend on how densely each part is sampled (near faces, occluded corners) -- only on
+    the outline; rotating calipers over the convex hull's edge directions."""
+    from scipy.spatial import ConvexHull
+
+    centre = points.mean(axis=0)
+    e1, e2 = plane_basis(normal)
+    d = points - centre
+    xy = np.stack([d @ e1, d @ e2], axis=1)
+    try:
+        hull = xy[ConvexHull(xy).vertices]
+    except Exception:  # degenerate (collinear or too few points): fall back to PCA
+        return principal_axis(points, normal)
+    edges = np.roll(hull, -1, axis=0) - hull
+    ang = np.arctan2(edges[:, 1], edges[:, 0])
+    c, s_ = np.cos(ang), np.sin(ang)
+    a = hull[:, 0][None, :] * c[:, None] + hull[:, 1][None, :] * s_[:, None]  # along each edge
+    b = -hull[:, 0][None, :] * s_[:, None] + hull[:, 1][None, :] * c[:, None]
+    la, lb = a.max(1) - a.min(1), b.max(1) - b.min(1)
+    i = int(np.argmin(la * lb))
+    t = ang[i] if la[i] >= lb[i] else ang[i] + np.pi / 2
+    axis = np.cos(t) * e1 + np.sin(t) * e2
+    axis /= np.linalg.norm(axis)
+    if axis[1] < 0 or (axis[1] == 0 and axis[0] < 0):
+        axis = -axis
+    return centre, axis
+
+
 def select_cluster(
     points: np.ndarray, labels: np.ndarray, params: ClusterParams, plane: Plane | None
 ) -> np.ndarray | None:

@@ -9,6 +9,8 @@ looks along -z with y up, and its matrices are column-major; both are converted 
 Noise (``DepthNoise``): axial Gaussian along the pixel's ray, sigma(z) = scale (sigma0 + k (z - z0)^2)
 (scale sigma0 below z0), then optional disparity quantisation: 1/z rounded to a step of
 ``quantisation`` (so the depth step is about quantisation * z^2 m).
+
+The ``xtion`` model (``XtionNoise``, the default): see :mod:`waiter_cli.sim.xtion`.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import numpy as np
 import pybullet as p
 
 from waiter_cli.config.scenario import CameraSetup, DepthNoise
+from waiter_cli.sim.xtion import xtion_geometry, xtion_sample
 
 # optical frame (z forward, y down) -> OpenGL camera frame (-z forward, y up)
 _OPTICAL_TO_GL = np.diag([1.0, -1.0, -1.0, 1.0])
@@ -147,35 +150,70 @@ class DepthCamera:
                 rgb: bool | None = None) -> DepthFrame:
         """Render, convert to metric depth, add the scenario's noise (``rng`` needed unless
         the model is ``none``) and return the cloud in the optical frame."""
+        return self.capture_frames(T_world_optical, rng, 1, rgb)[0]
+
+    def capture_frames(self, T_world_optical: np.ndarray, rng: np.random.Generator | None, k: int,
+                       rgb: bool | None = None, points: bool = True) -> list[DepthFrame]:
+        """k frames of a scene that does not move between them: rendered once, each with its
+        own noise (as k successive frames of a still camera); ``render_s`` is on the first.
+        ``points=False``: depth images only (``points``/``pixels`` empty; see ``cloud``)."""
         noise = self.setup.noise
         if noise.model != "none" and rng is None:
             raise ValueError("DepthCamera.capture: an rng is needed for a noisy camera")
         t0 = time.perf_counter()
         img, zbuf, seg = self.render(T_world_optical, rgb)
-        t1 = time.perf_counter()
-        idx = self._valid(zbuf, seg)
-        zs = self._z_of(zbuf.reshape(-1)[idx])
-        if noise.model != "none":
-            zs = apply_depth_noise(zs, noise, rng)
+        render_s = time.perf_counter() - t0
+        idx0 = self._valid(zbuf, seg)
+        z0 = self._z_of(zbuf.reshape(-1)[idx0])
+        frames, geometry = [], None
+        for i in range(k):
+            t1 = time.perf_counter()
+            idx, zs = idx0, z0
+            if noise.model == "xtion":
+                if geometry is None:
+                    exact = np.full(zbuf.size, np.nan)
+                    exact[idx0] = z0
+                    geometry = xtion_geometry(exact.reshape(zbuf.shape), self._ray_x_flat.reshape(zbuf.shape),
+                                              self._ray_y_flat.reshape(zbuf.shape), self.f, noise)
+                noisy = xtion_sample(geometry, noise, rng).reshape(-1)
+                idx = np.flatnonzero(np.isfinite(noisy))
+                zs = noisy[idx]
+            elif noise.model != "none":
+                zs = apply_depth_noise(z0, noise, rng)
             keep = (zs > self.setup.near) & (zs < self.setup.far)
             if not keep.all():
                 idx, zs = idx[keep], zs[keep]
-        depth = np.full(zbuf.size, np.nan)
-        depth[idx] = zs
+            depth = np.full(zbuf.size, np.nan)
+            depth[idx] = zs
+            if not points:
+                idx, zs = idx[:0], zs[:0]
+            frames.append(DepthFrame(depth.reshape(zbuf.shape), self._points(idx, zs), self._pixel_of[idx],
+                                     render_s if i == 0 else 0.0, time.perf_counter() - t1, img, seg))
+        return frames
+
+    def _points(self, idx: np.ndarray, zs: np.ndarray) -> np.ndarray:
         pts = np.empty((zs.shape[0], 3))
         np.multiply(self._ray_x_flat[idx], zs, out=pts[:, 0])
         np.multiply(self._ray_y_flat[idx], zs, out=pts[:, 1])
         pts[:, 2] = zs
-        pixels = self._pixel_of[idx]
-        t2 = time.perf_counter()
-        return DepthFrame(depth.reshape(zbuf.shape), pts, pixels, t1 - t0, t2 - t1, img, seg)
+        return pts
+
+    def cloud(self, depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(points (N, 3) in the optical frame, pixels (N, 2)) of a depth image of this
+        camera (HxW, nan = no depth), e.g. several frames fused."""
+        flat = np.asarray(depth, dtype=np.float64).reshape(-1)
+        idx = np.flatnonzero(np.isfinite(flat))
+        return self._points(idx, flat[idx]), self._pixel_of[idx]
 
 
 def to_frame(points: np.ndarray, T: np.ndarray) -> np.ndarray:
     """Apply the 4x4 transform ``T`` to (N, 3) points (e.g. T_base_optical: optical -> base)."""
     pts = np.asarray(points, dtype=float).reshape(-1, 3)
     T = np.asarray(T, dtype=float)
-    return pts @ T[:3, :3].T + T[:3, 3]
+    out = np.empty_like(pts)
+    for i in range(3):  # element-wise, not BLAS: no thread pool, fixed rounding
+        out[:, i] = pts[:, 0] * T[i, 0] + pts[:, 1] * T[i, 1] + pts[:, 2] * T[i, 2] + T[i, 3]
+    return out
 
 
 def pose_matrix(position, quaternion) -> np.ndarray:

@@ -8,7 +8,7 @@ import numpy as np
 
 from waiter_cli.campaigns.base import failed_trials
 from waiter_cli.report.figures import pyplot, save_figure
-from waiter_cli.report.table import Block, Table, num
+from waiter_cli.report.table import Block, Paragraph, Table, num
 
 AXES = ("x", "y", "z")
 SIDES = ("left", "right")
@@ -40,6 +40,12 @@ def perception_tables(rows: list[dict], resolved: dict) -> list[Block]:
     doc: list[Block] = [Table(header, body, "Handle positions in base_footprint (m), as in the thesis's Table 5:",
                               digits=[None] + [4] * len(TABLE5_COLUMNS) + [1, 1, None], fold=True),
                         error_summary(rows)]
+    raw = np.array([r["n_raw"] for r in rows if isinstance(r.get("n_raw"), (int, float)) and r["n_raw"] >= 0], dtype=float)
+    if len(raw):
+        cam = resolved.get("scenario", {}).get("sensors", {}).get("camera", {})
+        of = f" of {cam['width'] * cam['height']:,}" if "width" in cam and "height" in cam else ""
+        doc.append(Paragraph(f"Valid depth pixels per cloud (n_raw): median {np.median(raw):,.0f}{of} "
+                             f"(min {raw.min():,.0f}, max {raw.max():,.0f})."))
     if resolved["campaign"]["profile"] == "thesis":
         from waiter_cli.thesis import table
 
