@@ -245,11 +245,17 @@ def run_trial_cmd(
 @app.command("map")
 @guarded
 def map_cmd(world: str = typer.Argument(..., help="world name or file (e.g. cafe)"),
-            out: Path = typer.Option(Path("results/maps"), "--out", "-o", help="folder for WORLD.pgm/.yaml/.png"),
+            out: Path = typer.Option(Path("results/maps"), "--out", "-o", help="folder for WORLD.pgm/.yaml/.png/.json"),
             seed: int = typer.Option(0, "--seed", help="seed of the LiDAR and odometry noise"),
-            scenario: Optional[str] = typer.Option(None, "--scenario", help="scenario whose sensors/physics "
-                                                   "to use (default: the world with default sensors)")):
-    """Explore WORLD with the robot and build an occupancy map (ROS map_server files)."""
+            scenario: Optional[str] = typer.Option(None, "--scenario", help="scenario whose robot start, sensors "
+                                                   "and physics to use (default: the scenario named like the "
+                                                   "world, else the first one on it)"),
+            budget: float = typer.Option(900.0, "--budget", help="simulated seconds the exploration may take")):
+    """Explore WORLD from a scenario's start with frontier exploration and build an occupancy map in
+    the start pose's frame (ROS map_server files), then score it against the world file. Exit 1 if
+    reachable space was left unexplored."""
+    import json
+
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -257,35 +263,65 @@ def map_cmd(world: str = typer.Argument(..., help="world name or file (e.g. cafe
     from waiter_cli.runner.worker import quiet_fds
 
     w = load_world(world)
+    if not budget > 0:
+        _err(f"--budget: expected a number > 0, got {budget}")
     scen = None
     if scenario is not None:
-        scen, _ = load_scenario(scenario, Path.cwd() / "x")
+        scen, scen_world = load_scenario(scenario, Path.cwd() / "x")
+        if scen_world.name != w.name:
+            _err(f"--scenario {scenario}: world {scen_world.name!r}, expected {w.name!r}")
     if out.exists() and not out.is_dir():
         _err(f"--out {out}: exists and is not a folder")
+    from waiter_cli.navigation.explore import ExploreParams
     from waiter_cli.navigation.mapio import save_map
-    from waiter_cli.navigation.mapping import build_map, plot_map
+    from waiter_cli.navigation.mapping import build_map, default_scenario, plot_map
 
+    name = scenario or default_scenario(w)
     console = Console(stderr=True)
-    progress = Progress(TextColumn("[bold]mapping " + w.name), BarColumn(), TextColumn("{task.fields[what]}"),
+    progress = Progress(TextColumn("[bold]exploring " + w.name), BarColumn(), TextColumn("{task.fields[what]}"),
                         TimeElapsedColumn(), console=console)
     with progress:
         task = progress.add_task("map", total=1.0, what="")
+
+        def show(frac, area, txt):
+            progress.update(task, completed=min(1.0, frac), what=f"explored {area:.1f} m2, {txt}")
+
         with quiet_fds():
-            res = build_map(w, scen, seed=seed,
-                            progress=lambda f, txt: progress.update(task, completed=f, what=txt))
+            res = build_map(w, scen, ExploreParams(budget_s=budget), seed=seed, progress=show, scenario_name=name)
     out.mkdir(parents=True, exist_ok=True)
     pgm, yml = save_map(res.grid, out / w.name)
-    png = out / f"{w.name}.png"
+    png, js = out / f"{w.name}.png", out / f"{w.name}.json"
     plot_map(res, png)
-    f, fo = res.f1, res.f1_observed
-    typer.echo(f"map {w.name}: {res.grid.width} x {res.grid.height} cells at {res.grid.resolution} m, "
-               f"{res.sim_s:.0f} s simulated, {res.reached}/{len(res.waypoints)} coverage waypoints reached")
-    typer.echo(f"occupied cells vs ground truth (1-cell tolerance): precision {f.precision:.3f} recall "
-               f"{f.recall:.3f} F1 {f.f1:.3f}; observed-only recall {fo.recall:.3f} F1 {fo.f1:.3f}")
-    typer.echo(f"trajectory error (estimate vs ground truth): final {1000 * res.final_error_m:.1f} mm / "
-               f"{res.final_yaw_error:.4f} rad, RMS {1000 * res.rms_error_m:.1f} mm, max {1000 * res.max_error_m:.1f} mm"
-               f" (odometry alone: final {1000 * res.odom_final_error_m:.0f} mm)")
-    typer.echo(f"wrote {pgm}, {yml}, {png}")
+    summary = res.summary()
+    js.write_text(json.dumps(summary, indent=2) + "\n")
+    e, f1, reg = res.explored, summary["f1"], summary["registration"]
+    typer.echo(f"map {w.name} from scenario {name} (start {res.start[0]:.2f}, {res.start[1]:.2f}, "
+               f"{res.start[2]:.3f}): {res.grid.width} x {res.grid.height} cells at {res.grid.resolution} m in the "
+               f"start pose's frame, {e.explored_m2:.1f} m2 explored, {e.sim_s:.0f} s simulated, {res.wall_s:.0f} s "
+               f"wall, {len(e.goals)} frontier goals; {e.stop_reason}")
+    typer.echo(f"registration map->world: best ({reg['best']['x']:.4f}, {reg['best']['y']:.4f}, "
+               f"{reg['best']['yaw']:.5f}), from the true start ({reg['from_start']['x']:.4f}, "
+               f"{reg['from_start']['y']:.4f}, {reg['from_start']['yaw']:.5f}), difference "
+               f"{reg['difference']['translation_mm']:.1f} mm / {reg['difference']['yaw_deg']:.3f} deg")
+    for which in ("best", "from_start"):
+        f = f1[which]
+        typer.echo(f"occupied cells vs ground truth ({which} registration, 1-cell tolerance): precision "
+                   f"{f['precision']:.3f} recall {f['recall']:.3f} F1 {f['f1']:.3f}; visible-only F1 {f['f1_visible']:.3f}")
+    te = summary["trajectory_error"]
+    typer.echo(f"coverage of reachable free space {100 * res.coverage:.1f} % of {summary['coverage']['reachable_free_m2']:.1f}"
+               f" m2; trajectory error (from the true start) RMS {te['from_start'].get('rms_mm', 0):.1f} mm, max "
+               f"{te['from_start'].get('max_mm', 0):.1f} mm (odometry alone: final {te['odometry_only'].get('final_mm', 0):.0f} mm)"
+               f"; collisions {e.collisions}")
+    for f in summary["exploration"]["unreachable_frontiers"]:
+        typer.echo(f"unreachable frontier at world ({f['world_x']:.2f}, {f['world_y']:.2f}) / map ({f['x']:.2f}, "
+                   f"{f['y']:.2f}), {f['size_m']:.2f} m long")
+    typer.echo(f"wrote {pgm}, {yml}, {png}, {js}")
+    if not res.complete:
+        left = summary["exploration"]["reachable_frontiers_left"]
+        typer.echo(f"incomplete: {len(left)} reachable frontier(s) left, coverage {100 * res.coverage:.1f} % of the "
+                   f"reachable free space (< 98 %)" if left else
+                   f"incomplete: coverage {100 * res.coverage:.1f} % of the reachable free space (< 98 %)", err=True)
+        raise typer.Exit(1)
 
 
 @app.command("report")

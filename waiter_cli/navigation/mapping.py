@@ -1,16 +1,23 @@
-"""Mapping (sim side): the ground-truth grid of a world, and the exploration + mapping loop.
+"""Mapping a world: the ground-truth grid (for scoring), and ``build_map``, which puts the
+robot at a scenario's start pose, lets it explore on its own sensors (frontier exploration,
+:mod:`.explore`; the map in the frame of the start pose) and scores the map afterwards
+(:mod:`.explore_score`: registration to the world, F1, coverage, trajectory error).
 
 ``truth_grid`` rasterises what a horizontal LiDAR at height ``z`` can hit (walls, table
-columns, boxes and cylinders spanning ``z``). ``build_map`` drives the robot on its wheels
-along a coverage route (waypoints through the free space of the world, driven with the
-global planner and DWA on the map being built) while integrating LiDAR scans into a 0.05 m
-log-odds grid at the pose of noisy wheel odometry corrected by scan-to-map ICP.
+columns, boxes and cylinders spanning ``z``). The world file is read to build the simulated
+world and, after exploring, to score; never while exploring.
+
+The start, when no scenario is given (``default_scenario``): the scenario named like the
+world (``scenarios/cafe.yaml`` for ``cafe``), else the first scenario (by name) on that world;
+a world without a scenario needs ``--scenario``. The robot starts exactly at the scenario's
+``robot.start`` (no jitter), with its arms frozen in the folded pose (mapping never moves
+them) and without the tray; sensors and physics are the scenario's.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -76,253 +83,202 @@ def truth_grid(world, z: float = 0.301, resolution: float = 0.05, extra_objects=
     return rasterise_world(boxes, circles, map_bounds(world, resolution=resolution), resolution)
 
 
-# ---------------------------------------------------------------------------- mapping loop
+def body_grid(world, resolution: float = 0.05, extra_objects=(), height: float = 1.2) -> OccupancyGrid:
+    """What the robot's body meets: the truth cut every 5 cm from 0.05 m up to ``height`` (table
+    tops, which the LiDAR plane passes under, included). Same cells as :func:`truth_grid`."""
+    cuts = [truth_grid(world, z, resolution, extra_objects) for z in np.arange(0.05, height + 1e-9, 0.05)]
+    return OccupancyGrid(np.max([c.data for c in cuts], axis=0), resolution, cuts[0].origin)
 
 
-@dataclass
-class MapParams:
-    resolution: float = 0.05
-    max_vel_x: float = 0.5
-    max_rot: float = 1.0
-    acc_x: float = 1.0
-    acc_theta: float = 2.0
-    controller_hz: float = 10.0
-    scan_hz: float = 5.0
-    spacing: float = 2.5  # coverage waypoints every `spacing` metres ...
-    inset: float = 1.5  # ... at least `inset` from the interior's edges
-    clearance: float = 0.95
-    waypoint_tolerance: float = 0.3
-    waypoint_timeout_s: float = 40.0
-    reference_every_s: float = 1.0
-    timeout_s: float = 900.0
+def truth_outline(world, z: float = 0.301, spacing: float = 0.01, extra_objects=()) -> np.ndarray:
+    """Points every ``spacing`` along the outlines of the obstacles cut at height ``z`` (the
+    exact surfaces, for registering a map without the truth grid's 5 cm quantisation)."""
+    if extra_objects:
+        world = world.model_copy(update={"objects": list(world.objects) + list(extra_objects)})
+    boxes, circles = world_footprints(world, z)
+    out = []
+    for cx, cy, sx, sy, yaw in boxes:
+        corners = np.array([[-sx, -sy], [sx, -sy], [sx, sy], [-sx, sy]]) / 2
+        for a, b in zip(corners, np.roll(corners, -1, axis=0)):
+            n = max(2, int(np.ceil(np.hypot(*(b - a)) / spacing)))
+            pts = a + (b - a) * np.linspace(0, 1, n, endpoint=False)[:, None]
+            c, s_ = math.cos(yaw), math.sin(yaw)
+            out.append(np.stack([cx + c * pts[:, 0] - s_ * pts[:, 1], cy + s_ * pts[:, 0] + c * pts[:, 1]], -1))
+    for cx, cy, r in circles:
+        a = np.linspace(0, 2 * math.pi, max(8, int(np.ceil(2 * math.pi * r / spacing))), endpoint=False)
+        out.append(np.stack([cx + r * np.cos(a), cy + r * np.sin(a)], -1))
+    return np.concatenate(out) if out else np.zeros((0, 2))
+
+
+# ---------------------------------------------------------------------------- mapping run
 
 
 @dataclass
 class MapResult:
-    grid: OccupancyGrid
+    explored: object  # ExploreResult (map frame)
     truth: OccupancyGrid
-    f1: object
-    f1_observed: object
-    trajectory_truth: np.ndarray
-    trajectory_est: np.ndarray
-    odometry_only: np.ndarray
-    waypoints: np.ndarray
-    reached: int
-    sim_s: float
-    final_error_m: float
-    final_yaw_error: float
-    rms_error_m: float
-    max_error_m: float
-    odom_final_error_m: float
-    timings: dict = field(default_factory=dict)
+    scores: dict
+    start: tuple[float, float, float]  # the scenario's start pose (world)
+    scenario: str
+    wall_s: float = 0.0
+    truth_name: str = ""
+
+    @property
+    def grid(self) -> OccupancyGrid:
+        return self.explored.grid
+
+    def registration(self, which: str = "best"):
+        from .explore_score import Registration
+
+        r = self.scores["registration"][which]
+        return Registration(r["x"], r["y"], r["yaw"])
+
+    @property
+    def f1(self) -> float:
+        return self.scores["f1"]["best"]["f1"]
+
+    @property
+    def coverage(self) -> float:
+        return self.scores["coverage"]["reachable_free"]
+
+    @property
+    def complete(self) -> bool:
+        """No reachable frontier was left and the reachable free space is covered (>= 98 %)."""
+        return not self.explored.reachable_left and self.coverage >= 0.98
+
+    def world_frame_grid(self, which: str = "from_start") -> OccupancyGrid:
+        """The map resampled onto the truth grid's cells (world frame, axis-aligned), placed by
+        a registration: for code that still navigates in the world frame."""
+        reg = self.registration(which)
+        t = self.truth
+        rc = np.argwhere(np.ones(t.data.shape, bool))
+        inv = reg.pose
+        w = t.cell_to_world(rc)
+        c, s = math.cos(-inv[2]), math.sin(-inv[2])
+        d = w - inv[:2]
+        m = np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]], -1)
+        g = self.grid
+        mrc = g.world_to_cell(m)
+        ok = g.in_bounds(mrc)
+        data = np.full(len(rc), -1, dtype=np.int8)
+        data[ok] = g.data[mrc[ok, 0], mrc[ok, 1]]
+        return OccupancyGrid(data.reshape(t.data.shape), t.resolution, t.origin)
+
+    def summary(self) -> dict:
+        e = self.explored
+        return {"world": self.truth_name, "scenario": self.scenario,
+                "start": dict(zip(("x", "y", "yaw"), self.start)),
+                "map": {"frame": "start pose (the robot's base when the first scan was taken)",
+                        "width": e.grid.width, "height": e.grid.height, "resolution": e.grid.resolution,
+                        "origin": list(e.grid.origin), "explored_m2": round(e.explored_m2, 2)},
+                "exploration": {"stop_reason": e.stop_reason, "sim_s": round(e.sim_s, 1),
+                                "wall_s": round(self.wall_s, 1), "goals": len(e.goals),
+                                "collisions": e.collisions, "collided_with": e.collided_with,
+                                "complete": self.complete,
+                                "unreachable_frontiers": self._in_world(e.unreachable),
+                                "reachable_frontiers_left": self._in_world(e.reachable_left),
+                                "timings_s": {k: round(v, 2) for k, v in e.timings.items()}},
+                **self.scores}
+
+    def _in_world(self, frontiers: list) -> list:
+        reg = self.registration("best")
+        out = []
+        for f in frontiers:
+            wx, wy = reg.apply([[f["x"], f["y"]]])[0]
+            out.append({**f, "world_x": round(float(wx), 3), "world_y": round(float(wy), 3)})
+        return out
 
 
-def coverage_waypoints(world, spacing: float, inset: float) -> np.ndarray:
-    """A boustrophedon of points over the interior (rows along x, every ``spacing``)."""
-    (x0, x1), (y0, y1) = world.interior.x, world.interior.y
-    xs = np.linspace(x0 + inset, x1 - inset, max(2, int(round((x1 - x0 - 2 * inset) / spacing)) + 1))
-    ys = np.linspace(y0 + inset, y1 - inset, max(2, int(round((y1 - y0 - 2 * inset) / spacing)) + 1))
-    pts = []
-    for i, y in enumerate(ys):
-        row = xs if i % 2 == 0 else xs[::-1]
-        pts += [(x, y) for x in row]
-    return np.array(pts)
+def default_scenario(world) -> str:
+    """The scenario a world is mapped from by default (see the module docstring)."""
+    from waiter_cli.config.resolve import available, load_scenario
+    from waiter_cli.errors import UserError
+    from waiter_cli.paths import data_dirs
+
+    names = available("scenarios")
+    order = ([world.name] if world.name in names else []) + [n for n in names if n != world.name]
+    for name in order:
+        try:
+            scen, _ = load_scenario(name, data_dirs("scenarios")[0] / "x")
+        except UserError:
+            continue
+        if scen.world == world.name:
+            return name
+    raise UserError(f"world {world.name!r}: no scenario uses it; give --scenario with a robot start")
 
 
-def _clearance_start(world, truth: OccupancyGrid) -> tuple[float, float, float]:
-    """The free point of the interior farthest from any obstacle (placement, from the world file)."""
-    from scipy import ndimage
-
-    d = ndimage.distance_transform_edt(truth.data < 65)
-    (x0, x1), (y0, y1) = world.interior.x, world.interior.y
-    xy = truth.cell_to_world(np.argwhere(np.ones_like(d, dtype=bool))).reshape(d.shape + (2,))
-    inside = (xy[..., 0] > x0) & (xy[..., 0] < x1) & (xy[..., 1] > y0) & (xy[..., 1] < y1)
-    d = np.where(inside, d, -1)
-    r, c = np.unravel_index(int(np.argmax(d)), d.shape)
-    x, y = truth.cell_to_world([r, c])
-    return float(x), float(y), 0.0
-
-
-def build_map(world, scenario=None, params: MapParams | None = None, seed: int = 0, start=None,
-              progress=None) -> MapResult:
-    """Explore ``world`` (a World) with the robot and build its occupancy grid.
-
-    ``scenario`` gives the sensors and physics (default: a plain one on this world);
-    ``progress(fraction, text)`` is called as the route advances."""
+def build_map(world, scenario=None, params=None, seed: int = 0, progress=None, scenario_name: str = "") -> MapResult:
+    """Explore ``world`` (a World) from ``scenario``'s robot start (a Scenario; default:
+    :func:`default_scenario`) and score the map. ``params``: :class:`.explore.ExploreParams`;
+    ``progress(fraction, explored_m2, text)``."""
     import time
 
-    from waiter_cli.config.scenario import Scenario
     from waiter_cli.sim.client import open_client
-    from waiter_cli.sim.odometry import WheelOdometry
-    from waiter_cli.sim.robot import WHEEL_RADIUS, WHEEL_SEPARATION
     from waiter_cli.sim.world import build_world
 
-    from .costmap import Costmap
-    from .dwa import DWAParams, DWAPlanner
-    from .grid import LogOddsMap, occupied_f1
-    from .localisation import compose, relative
-    from .navigator import _ramp
-    from .scanmatch import surface_points
-    from .planner import START_IN_COLLISION, plan
-    from .scanmatch import ScanReference, match, scan_points
+    from . import explore_drive
+    from .explore_score import score
 
-    mp = params or MapParams()
-    truth = truth_grid(world, resolution=mp.resolution)
-    if start is None:
-        start = _clearance_start(world, truth)
-    scen = scenario or Scenario(name=f"map_{world.name}", world=world.name, tray=None)
-    scen = scen.model_copy(update={"tray": None, "robot": scen.robot.model_copy(update={
-        "start": scen.robot.start.model_copy(update={"x": start[0], "y": start[1], "yaw": start[2]}),
-        "start_jitter": scen.robot.start_jitter.model_copy(update={"xy": 0.0, "yaw_deg": 0.0})})})
+    t_wall = time.perf_counter()
+    if scenario is None:
+        from waiter_cli.config.resolve import load_scenario
+        from waiter_cli.paths import data_dirs
+
+        scenario_name = default_scenario(world)
+        scenario, _ = load_scenario(scenario_name, data_dirs("scenarios")[0] / "x")
+    start = (scenario.robot.start.x, scenario.robot.start.y, scenario.robot.start.yaw)
+    scen = scenario.model_copy(update={"tray": None, "robot": scenario.robot.model_copy(update={
+        "arms": "frozen", "start_jitter": scenario.robot.start_jitter.model_copy(update={"xy": 0.0, "yaw_deg": 0.0})})})
     ss = np.random.SeedSequence([seed, 0x6D6170])
-    r_lidar, r_odom = (np.random.default_rng(s) for s in ss.spawn(2))
-    lmap = LogOddsMap.from_bounds(map_bounds(world, resolution=mp.resolution), mp.resolution)
-    timings = {"physics_s": 0.0, "lidar_s": 0.0, "matching_s": 0.0, "mapping_s": 0.0, "planning_s": 0.0}
+    rngs = dict(zip(("lidar", "odometry"), (np.random.default_rng(s) for s in ss.spawn(2))))
     with open_client(timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, world, None)
-        robot = sim.robot
-        lidar = sim.make_lidar()
-        T_bl = robot.link_pose_in_base("hokuyo_link")
-        laser = np.array([T_bl[0, 3], T_bl[1, 3], math.atan2(T_bl[1, 0], T_bl[0, 0])])
-        odom = WheelOdometry(WHEEL_RADIUS, WHEEL_SEPARATION, scen.sensors.odometry.slip_sigma, r_odom,
-                             start=(0.0, 0.0, 0.0), wheel_angles=robot.wheel_angles())
-        est0 = np.array(start, dtype=float)  # the map frame is the start pose (as in gmapping)
-        anchor = (est0.copy(), np.zeros(3))
-        dwa = DWAPlanner(DWAParams(max_vel_x=mp.max_vel_x, max_rot=mp.max_rot, acc_x=mp.acc_x,
-                                   acc_theta=mp.acc_theta, occdist_bias=0.01, xy_goal_tolerance=mp.waypoint_tolerance,
-                                   controller_frequency=mp.controller_hz))
-        state = {"t": 0.0, "v": 0.0, "w": 0.0, "ref": None, "ref_t": -1e9}
-        truth_log, est_log, odo_log = [], [], []
-
-        def sensor_of(pose):
-            c, s = math.cos(pose[2]), math.sin(pose[2])
-            return (pose[0] + c * laser[0] - s * laser[1], pose[1] + s * laser[0] + c * laser[1], pose[2] + laser[2])
-
-        def sense_and_map():
-            nonlocal anchor
-            odom.update(*robot.wheel_angles())
-            o = np.asarray(odom.pose)
-            est = compose(anchor[0], relative(anchor[1], o))
-            t0 = time.perf_counter()
-            ranges = lidar.scan(sim.lidar_pose(), r_lidar)
-            timings["lidar_s"] += time.perf_counter() - t0
-            t0 = time.perf_counter()
-            if state["ref"] is not None:
-                pts = scan_points(sensor_of(est), ranges, lidar.angles, lidar.setup.range_max)
-                res = match(pts, state["ref"], max_corr_dist=0.3, max_correction=(0.3, 0.15))
-                if res.ok:
-                    c, s = math.cos(res.dyaw), math.sin(res.dyaw)
-                    est = np.array([c * est[0] - s * est[1] + res.dx, s * est[0] + c * est[1] + res.dy,
-                                    (est[2] + res.dyaw + math.pi) % (2 * math.pi) - math.pi])
-                    anchor = (est.copy(), o.copy())
-            timings["matching_s"] += time.perf_counter() - t0
-            t0 = time.perf_counter()
-            lmap.integrate_scan(sensor_of(est), ranges, lidar.angles, lidar.setup.range_max,
-                                range_min=lidar.setup.range_min, max_free_range=12.0)
-            if state["t"] - state["ref_t"] >= mp.reference_every_s:
-                pts = surface_points(lmap.to_occupancy())
-                if len(pts) >= 10:
-                    state["ref"], state["ref_t"] = ScanReference(pts), state["t"]
-            timings["mapping_s"] += time.perf_counter() - t0
-            truth_log.append(robot.base_pose())
-            est_log.append(est)
-            odo_log.append(compose(est0, o))
-            return est
-
-        def actuate(v_cmd, w_cmd):
-            t0 = time.perf_counter()
-            dt = sim.time_step
-            n = max(1, int(round(1.0 / mp.controller_hz / dt)))
-            for _ in range(n):
-                state["v"] = _ramp(state["v"], v_cmd, mp.acc_x * dt)
-                state["w"] = _ramp(state["w"], w_cmd, mp.acc_theta * dt)
-                robot.drive(state["v"], state["w"])
-                sim.step(1)
-            state["t"] += n * dt
-            timings["physics_s"] += time.perf_counter() - t0
-
-        def costmap_now() -> Costmap:
-            g = lmap.to_occupancy()
-            # keep the robot centre `clearance` from everything the LiDAR sees: the mapper has
-            # no camera, and a table column seen at 0.3 m carries a 0.913 m top the robot
-            # (circumscribed radius 0.46 m) must not drive under
-            return (Costmap.from_grid(g, inscribed_radius=mp.clearance, inflation_radius=mp.clearance + 0.3,
-                                      cost_scaling=5.0),
-                    Costmap.from_grid(g, inscribed_radius=0.6, inflation_radius=0.9, cost_scaling=5.0))
-
-        # a first look around: one turn in place
-        est = sense_and_map()
-        turned = 0.0
-        while turned < 2 * math.pi:
-            actuate(0.0, 0.8)
-            prev = est[2]
-            est = sense_and_map()
-            turned += abs((est[2] - prev + math.pi) % (2 * math.pi) - math.pi)
-        waypoints = coverage_waypoints(world, mp.spacing, mp.inset)
-        reached = 0
-        every = max(1, int(round(mp.controller_hz / mp.scan_hz)))
-        for k, wp in enumerate(waypoints):
-            if progress:
-                progress(k / len(waypoints), f"waypoint {k + 1}/{len(waypoints)}")
-            if state["t"] > mp.timeout_s:
-                break
-            t_start, path, cycle = state["t"], None, 0
-            dwa.reset()
-            cm = None
-            while state["t"] - t_start < mp.waypoint_timeout_s:
-                if cycle % 10 == 0 or path is None:
-                    t0 = time.perf_counter()
-                    cm_plan, cm = costmap_now()
-                    r = plan(cm_plan, est[:2], wp, "astar", allow_unknown=True)
-                    if not r.ok and r.reason == START_IN_COLLISION:  # closer than `clearance`: get out first
-                        r = plan(cm, est[:2], wp, "astar", allow_unknown=True)
-                    timings["planning_s"] += time.perf_counter() - t0
-                    if not r.ok:
-                        break  # the waypoint is in or behind an obstacle: skip it
-                    path = r.path
-                cmd = dwa.compute(est, (state["v"], state["w"]), path, cm.window(est[:2], 5.0), None)
-                if cmd.goal_reached or np.hypot(*(est[:2] - wp)) < mp.waypoint_tolerance:
-                    reached += 1
-                    break
-                actuate(cmd.v, cmd.w)
-                cycle += 1
-                if cycle % every == 0:
-                    est = sense_and_map()
-                else:
-                    odom.update(*robot.wheel_angles())
-                    est = compose(anchor[0], relative(anchor[1], np.asarray(odom.pose)))
-        for _ in range(10):
-            actuate(0.0, 0.0)
-        est = sense_and_map()
-        if progress:
-            progress(1.0, "done")
-    grid = lmap.to_occupancy()
-    tl, el, ol = np.array(truth_log), np.array(est_log), np.array(odo_log)
-    err = np.hypot(*(tl[:, :2] - el[:, :2]).T)
-    yaw_err = abs((tl[-1, 2] - el[-1, 2] + math.pi) % (2 * math.pi) - math.pi)
-    return MapResult(grid, truth, occupied_f1(grid, truth), occupied_f1(grid, truth, observed_only=True), tl, el, ol,
-                     waypoints, reached, state["t"], float(err[-1]), float(yaw_err), float(np.sqrt(np.mean(err**2))),
-                     float(err.max()), float(np.hypot(*(tl[-1, :2] - ol[-1, :2]))), timings)
+        explored = explore_drive.explore(sim, params, rngs, progress)
+    truth = truth_grid(world, resolution=explored.grid.resolution, extra_objects=scen.extra_objects)
+    outline = truth_outline(world, extra_objects=scen.extra_objects)
+    body = body_grid(world, explored.grid.resolution, scen.extra_objects)
+    p = params or explore_drive.ExploreParams()
+    scores = score(explored, truth, reach_clearance=p.inscribed, range_max=scen.sensors.lidar.range_max,
+                   truth_points=outline, body=body, play=p.play)
+    res = MapResult(explored, truth, scores, start, scenario_name or scenario.name, time.perf_counter() - t_wall)
+    res.truth_name = world.name
+    return res
 
 
 def plot_map(result: MapResult, path) -> None:
-    """PNG of the map with the true, estimated and odometry-only trajectories."""
+    """PNG in the world frame: the map placed by the best registration, the ground truth's
+    occupied cells over it, the true and estimated trajectories, the frontiers left."""
     plt = pyplot()
 
-    g = result.grid
-    img = np.full(g.data.shape, 0.6)
+    g = result.world_frame_grid("best")
+    img = np.full(g.data.shape + (3,), 0.6)
     img[g.data == 0] = 1.0
     img[g.data >= 65] = 0.0
+    truth_occ = result.truth.data >= 65
+    img[truth_occ] = 0.6 * img[truth_occ] + 0.4 * np.array([0.9, 0.1, 0.1])
     x0, y0, x1, y1 = g.bounds
-    fig, ax = plt.subplots(figsize=(6, 6 * (y1 - y0) / (x1 - x0) * 0.9 + 1))
-    ax.imshow(img, cmap="gray", origin="lower", extent=(x0, x1, y0, y1), vmin=0, vmax=1)
-    ax.plot(*result.odometry_only[:, :2].T, color="tab:orange", lw=0.8, label="odometry only")
-    ax.plot(*result.trajectory_truth[:, :2].T, color="tab:green", lw=1.5, label="ground truth")
-    ax.plot(*result.trajectory_est[:, :2].T, color="tab:blue", lw=0.8, ls="--", label="estimate (odometry + ICP)")
-    ax.plot(*result.waypoints.T, "x", color="tab:red", ms=4, label="coverage waypoints")
-    ax.set_title(f"F1 {result.f1.f1:.3f} (observed {result.f1_observed.f1:.3f}), final error "
-                 f"{1000 * result.final_error_m:.0f} mm", fontsize=9)
-    ax.legend(fontsize=7, loc="upper right")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
+    fig, ax = plt.subplots(figsize=(6, min(12.0, 6 * (y1 - y0) / (x1 - x0) * 0.9 + 1)))
+    ax.imshow(img, origin="lower", extent=(x0, x1, y0, y1), interpolation="nearest")
+    e, reg = result.explored, result.registration("best")
+    if len(e.trajectory_truth):
+        ax.plot(*e.trajectory_truth[:, :2].T, color="tab:green", lw=1.5, label="ground truth")
+        ax.plot(*reg.apply(e.trajectory_est[:, :2]).T, color="tab:blue", lw=0.8, ls="--",
+                label="estimate (odometry + ICP), registered")
+    sx, sy, syaw = result.start
+    ax.plot([sx], [sy], "o", color="black", ms=5, label="start")
+    ax.arrow(sx, sy, 0.5 * math.cos(syaw), 0.5 * math.sin(syaw), color="black", width=0.03)
+    if e.goals:
+        ax.plot(*reg.apply(np.array(e.goals)).T, ".", color="tab:purple", ms=5, label="view points")
+    for key, marker, colour, label in (("unreachable", "x", "red", "unreachable frontiers"),
+                                       ("reachable_left", "o", "orange", "reachable frontiers left")):
+        fs = getattr(e, key)
+        if fs:
+            ax.plot(*reg.apply([[f["x"], f["y"]] for f in fs]).T, marker, color=colour, ms=7, mew=2, mfc="none",
+                    label=label)
+    f1, cov = result.scores["f1"]["best"], result.coverage
+    ax.set_title(f"{result.truth_name}: F1 {f1['f1']:.3f} (registered), coverage {100 * cov:.1f} % of reachable "
+                 f"free space\nred: ground-truth obstacles", fontsize=8)
+    ax.legend(fontsize=6, loc="upper right")
+    ax.set_xlabel("world x (m)")
+    ax.set_ylabel("world y (m)")
     save_figure(fig, path)

@@ -105,8 +105,9 @@ class Navigator(SensingMixin, RecoveryMixin):
         T_bl = robot.link_pose_in_base("hokuyo_link")  # the robot's calibration (URDF)
         self.laser = np.array([T_bl[0, 3], T_bl[1, 3], math.atan2(T_bl[1, 0], T_bl[0, 0])])
         # odometry in its own frame (starts at 0): only its increments are used
-        self.odom = WheelOdometry(WHEEL_RADIUS, WHEEL_SEPARATION, sim.scenario.sensors.odometry.slip_sigma,
-                                  rngs["odometry"], start=(0.0, 0.0, 0.0), wheel_angles=robot.wheel_angles())
+        self.odom = WheelOdometry.from_noise(sim.scenario.sensors.odometry, rngs["odometry"], start=(0.0, 0.0, 0.0),
+                                             wheel_angles=robot.wheel_angles(), radius=WHEEL_RADIUS,
+                                             separation=WHEEL_SEPARATION)
         self.pf = ParticleFilter(grid, params.particles, rngs["pf"], laser_pose=self.laser, model=params.pf_model,
                                  max_beams=params.pf_beams)
         self.pf.init_pose(start_guess, [params.start_sigma_xy**2] * 2 + [params.start_sigma_yaw**2])

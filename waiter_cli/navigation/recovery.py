@@ -5,12 +5,26 @@ if the footprint is free all round. The caller then replans with a wider inflati
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
 from .costmap import Costmap
 from .dwa import angle_diff
+
+
+_AHEAD_X = 0.1  # m: the footprint is widest at x = 0.045 (+ 1 cm padding, + a cell's half diagonal)
+
+
+def _without_ahead(cm: Costmap, est) -> Costmap:
+    """``cm`` with the costs of the cells ahead of ``_AHEAD_X`` (robot frame) set free."""
+    H, W = cm.costs.shape
+    res = cm.resolution
+    xs = cm.origin[0] + (np.arange(W) + 0.5) * res - est[0]
+    ys = cm.origin[1] + (np.arange(H) + 0.5) * res - est[1]
+    ahead = math.cos(est[2]) * xs[None, :] + math.sin(est[2]) * ys[:, None] > _AHEAD_X
+    return dataclasses.replace(cm, costs=np.where(ahead, np.uint8(0), cm.costs))
 
 
 class RecoveryMixin:
@@ -26,9 +40,14 @@ class RecoveryMixin:
     def free_behind(self, est, cm: Costmap | None = None) -> float:
         """How far the robot can reverse straight from ``est`` with its (padded) footprint
         free on the local costmap, up to ``backup_m + backup_margin`` (the LiDAR and the
-        camera look forward: behind the robot the costmap holds what was seen before)."""
+        camera look forward: behind the robot the costmap holds what was seen before).
+
+        Cells ahead of the footprint's widest point (robot frame x > ``_AHEAD_X``) are left
+        out: reversing straight moves every such point forwards in the robot frame, away from
+        the outline, so they can only be touched already (LiDAR noise smearing the obstacle
+        the robot stopped in front of onto the padded outline), never hit."""
         p = self.p
-        cm = cm if cm is not None else self.local_costmap(est)
+        cm = _without_ahead(cm if cm is not None else self.local_costmap(est), est)
         step = 0.5 * cm.resolution
         ds = np.arange(0.0, p.backup_m + p.backup_margin + 1e-9, step)
         c, s = math.cos(est[2]), math.sin(est[2])

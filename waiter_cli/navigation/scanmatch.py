@@ -159,3 +159,39 @@ def surface_points(grid: OccupancyGrid, occupied_threshold: int = 65) -> np.ndar
     pad = np.pad(free, 1)
     near_free = pad[:-2, 1:-1] | pad[2:, 1:-1] | pad[1:-1, :-2] | pad[1:-1, 2:]
     return grid.cell_to_world(np.argwhere(occ & near_free))
+
+
+class PointMap:
+    """Scan end points accumulated in the map frame as per-voxel means (``voxel`` m): the
+    reference of scan-to-map ICP while mapping. Unlike occupied cell centres, a voxel mean
+    carries no half-cell quantisation and no bias towards the free side of a noisy wall
+    (the surface cells of a log-odds grid are its nearest hits), so the range noise averages
+    out instead of pulling every scan towards the robot."""
+
+    def __init__(self, voxel: float = 0.05):
+        self.voxel = float(voxel)
+        self.keys = np.zeros(0, dtype=np.int64)
+        self.sums = np.zeros((0, 2))
+        self.counts = np.zeros(0, dtype=np.int64)
+
+    def add(self, points) -> None:
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if not len(pts):
+            return
+        ij = np.floor(pts / self.voxel).astype(np.int64)
+        keys = (ij[:, 0] + (1 << 30)) * (1 << 31) + (ij[:, 1] + (1 << 30))
+        all_keys = np.concatenate([self.keys, keys])
+        uniq, inv = np.unique(all_keys, return_inverse=True)
+        sums = np.zeros((len(uniq), 2))
+        np.add.at(sums, inv[: len(self.keys)], self.sums)
+        np.add.at(sums, inv[len(self.keys):], pts)
+        counts = np.bincount(inv[: len(self.keys)], weights=self.counts, minlength=len(uniq))
+        counts += np.bincount(inv[len(self.keys):], minlength=len(uniq))
+        self.keys, self.sums, self.counts = uniq, sums, counts.astype(np.int64)
+
+    def points(self, min_count: int = 2) -> np.ndarray:
+        keep = self.counts >= min_count
+        return self.sums[keep] / self.counts[keep, None]
+
+    def __len__(self) -> int:
+        return len(self.keys)

@@ -87,14 +87,19 @@ class SensingMixin:
 
     def _lidar_update(self, sensor) -> None:
         """The LiDAR obstacle layer (ROS obstacle layer): clear the cells along every beam
-        up to ``raytrace_range`` (the end cell kept), mark returns within ``obstacle_range``."""
+        up to ``raytrace_range`` (the end cell kept), mark returns within ``obstacle_range``.
+        Invalid beams (NaN: grazing incidence, or the noisy range left the sensor's range)
+        say nothing about the space along them and are skipped; no-return beams (+inf)
+        clear up to ``raytrace_range``."""
         p, lay = self.p, self.lidar_layer
         r = np.asarray(self.scan, dtype=float)
-        a = self.lidar.angles
-        hit = np.isfinite(r) & (r < self.range_max)
-        lengths = np.minimum(np.where(hit, r, self.range_max), p.raytrace_range)
+        a = np.asarray(self.lidar.angles)
+        valid = ~np.isnan(r)
+        hit = valid & (r < self.range_max)  # NaN compares False: no hit
+        lengths = np.minimum(np.where(hit, r, self.range_max), p.raytrace_range)[valid]
         flat = lay.obstacles.reshape(-1)
-        flat[ray_cells(lay.shape, (*lay.origin, 0.0), lay.resolution, sensor, a, lengths, lay.resolution)] = False
+        cells = ray_cells(lay.shape, (*lay.origin, 0.0), lay.resolution, sensor, a[valid], lengths, lay.resolution)
+        flat[cells] = False
         mark = hit & (r <= p.obstacle_range)
         lay.mark_points(beam_endpoints(sensor, r[mark], a[mark]))
 

@@ -4,7 +4,18 @@ The sensor frame is the ``hokuyo_link`` frame: beams lie in its x-y plane, beam 
 -fov/2 + i * fov / (beams - 1) from +x (counter-clockwise, as in a ROS LaserScan). Rays run
 from range_min to range_max along each beam. The robot never sees itself: its links are put
 in their own collision group (``ROBOT_GROUP``) and the rays' mask leaves that group out.
-Ranges where nothing was hit are ``inf``; hits are clipped to [range_min, range_max].
+Ranges where nothing was hit are ``inf``.
+
+Noise models (``LidarSetup.noise``, :class:`waiter_cli.config.scenario.RangeNoise`):
+
+* ``hokuyo`` (default): the thesis's Hokuyo (Table 4: 30 m, 270 deg, 0.25 deg, accuracy
+  +-40 mm). Each hit gets independent Gaussian range noise (sigma 0.02 m: +-40 mm as a 95 %
+  bound); a beam meeting its surface more than ``max_incidence_deg`` from the surface normal
+  (a grazing hit: too little light comes back) or whose noisy range leaves
+  [range_min, range_max] is invalid, NaN (ROS REP 117: NaN an erroneous measurement, +inf
+  nothing within range); consumers skip NaN beams (they neither mark nor clear).
+* ``gaussian``: the same Gaussian noise on every hit, clipped to [range_min, range_max].
+* ``none``: exact ranges.
 """
 
 from __future__ import annotations
@@ -40,8 +51,9 @@ class Lidar:
         if robot_id is not None:
             mark_robot(client, robot_id)
 
-    def cast(self, T_world_sensor: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Exact ranges (inf where no hit), hit body ids (-1 none) and hit links per beam."""
+    def _cast(self, T_world_sensor: np.ndarray):
+        """Exact ranges (inf where no hit), hit bodies, links, and the cosine of each hit's
+        incidence angle (between the beam and the surface normal; 1 where nothing was hit)."""
         T = np.asarray(T_world_sensor, dtype=float)
         dirs_w = self._dirs @ T[:3, :3].T
         origin = T[:3, 3]
@@ -54,23 +66,38 @@ class Lidar:
         body = np.fromiter((h[0] for h in hits), np.int64, n)
         link = np.fromiter((h[1] for h in hits), np.int64, n)
         frac = np.fromiter((h[2] for h in hits), np.float64, n)
+        normal = np.fromiter((c for h in hits for c in h[4]), np.float64, 3 * n).reshape(n, 3)
         ranges = np.where(body >= 0, rmin + frac * (rmax - rmin), np.inf)
         if self.robot_id is not None and np.any(body == self.robot_id):
             raise RuntimeError("lidar: a ray hit the robot itself (collision groups were changed?)")
+        cos_inc = np.where(body >= 0, np.abs(np.einsum("ij,ij->i", normal, dirs_w)), 1.0)
+        return ranges, body, link, cos_inc
+
+    def cast(self, T_world_sensor: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Exact ranges (inf where no hit), hit body ids (-1 none) and hit links per beam."""
+        ranges, body, link, _ = self._cast(T_world_sensor)
         return ranges, body, link
 
     def scan(self, T_world_sensor: np.ndarray, rng: np.random.Generator | None = None) -> np.ndarray:
-        """One scan: ranges (beams,) with the scenario's Gaussian noise (``rng`` needed unless
-        the noise model is ``none``); inf where nothing is within range_max."""
+        """One scan: ranges (beams,) with the scenario's noise model (``rng`` needed unless it is
+        ``none``); inf where nothing is within range_max, NaN for invalid beams (``hokuyo``)."""
         t0 = time.perf_counter()
-        ranges, _, _ = self.cast(T_world_sensor)
-        noise = self.setup.noise
+        ranges, _, _, cos_inc = self._cast(T_world_sensor)
+        noise, rmin, rmax = self.setup.noise, self.setup.range_min, self.setup.range_max
         if noise.model != "none" and noise.sigma > 0:
             if rng is None:
                 raise ValueError("Lidar.scan: an rng is needed for a noisy scanner")
             e = rng.standard_normal(ranges.shape) * noise.sigma
             hit = np.isfinite(ranges)
-            ranges = np.where(hit, np.clip(ranges + e, self.setup.range_min, self.setup.range_max), ranges)
+            if noise.model == "hokuyo":
+                noisy = ranges + e
+                bad = hit & ((noisy < rmin) | (noisy >= rmax))
+                ranges = np.where(bad, np.nan, np.where(hit, noisy, ranges))
+            else:
+                ranges = np.where(hit, np.clip(ranges + e, rmin, rmax), ranges)
+        if noise.model == "hokuyo":
+            grazing = np.isfinite(ranges) & (cos_inc < np.cos(np.deg2rad(noise.max_incidence_deg)))
+            ranges = np.where(grazing, np.nan, ranges)
         self.last_scan_s = time.perf_counter() - t0
         return ranges
 

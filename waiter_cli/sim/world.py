@@ -175,8 +175,9 @@ class SimWorld:
         from waiter_cli.sim.odometry import WheelOdometry
         from waiter_cli.sim.robot import WHEEL_RADIUS, WHEEL_SEPARATION
 
-        return WheelOdometry(WHEEL_RADIUS, WHEEL_SEPARATION, self.scenario.sensors.odometry.slip_sigma, rng,
-                             start=self.robot.base_pose(), wheel_angles=self.robot.wheel_angles())
+        return WheelOdometry.from_noise(self.scenario.sensors.odometry, rng, start=self.robot.base_pose(),
+                                        wheel_angles=self.robot.wheel_angles(), radius=WHEEL_RADIUS,
+                                        separation=WHEEL_SEPARATION)
 
     def camera_pose(self) -> np.ndarray:
         """Ground-truth 4x4 world pose of xtion_optical_frame (for rendering, not for pipelines)."""

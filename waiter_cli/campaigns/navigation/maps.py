@@ -14,7 +14,7 @@ def _mapped(world_name: str):
     from waiter_cli.config.resolve import load_world
     from waiter_cli.navigation.mapping import build_map
 
-    return build_map(load_world(world_name)).grid
+    return build_map(load_world(world_name)).world_frame_grid()  # the map placed in the world frame
 
 
 def load_nav_map(ref: str, world):
