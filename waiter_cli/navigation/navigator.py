@@ -224,12 +224,18 @@ class Navigator(SensingMixin, RecoveryMixin):
                 last = i + 1
         self.t += n * dt
         self.timings["physics_s"] += time.perf_counter() - t0
-        x, y, yaw = sim.robot.base_pose()
+        self._record_truth(n * dt)
+        return self._contact_t < self.p.abort_contact_s
+
+    def _record_truth(self, period: float) -> None:
+        """For scoring only: the simulator's base pose after each control period (``truth``,
+        ``max_speed``); no decision reads them (tests/test_negative_controls_nav.py records
+        NaN here and gets the same drive)."""
+        x, y, yaw = self.sim.robot.base_pose()
         if self.truth:
             px, py, _ = self.truth[-1]
-            self.max_speed = max(self.max_speed, math.hypot(x - px, y - py) / (n * dt))
+            self.max_speed = max(self.max_speed, math.hypot(x - px, y - py) / period)
         self.truth.append((x, y, yaw))
-        return self._contact_t < self.p.abort_contact_s
 
     def _check_contacts(self, dt: float) -> None:
         from waiter_cli.sim.contacts import collisions
