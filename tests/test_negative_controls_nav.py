@@ -1,6 +1,7 @@
-"""Negative control (issue 15, c): the navigation error is earned from the map. The same short
-drive on the shipped map shifted 0.10 m in x ends about 0.10 m off in the world frame; on
-the map as made it ends within a few mm."""
+"""Negative controls for navigation (issue 15): (c) the error is earned from the map: the same
+short drive on the shipped map shifted 0.10 m in x ends about 0.10 m off in the world frame,
+on the map as made within a few mm; (a) the true pose unreadable while driving gives the
+same drive."""
 
 from __future__ import annotations
 
