@@ -5,7 +5,7 @@
 # as well as Phoebe did (Table 5: both handles found in 10/10 tests, the worst error about
 # 28 mm; Table 6: Tray1 24/30, Tray2 17/30; Table 7: 10/10 reached, the worst pose error about
 # 75 mm; Table 8: 5/5, 5/5 refused, 3/5, 4/5).
-# Table 9 (integration: perceive, pick, carry, place) joins when its campaign kind is built.
+# Table 9 (integration: perceive, pick, carry, place, by a behaviour tree): the thesis passed 14/20.
 name: thesis
 description: thesis Tables 5-8 with the default profiles
 campaigns:
@@ -31,3 +31,6 @@ campaigns:
       - "configuration == 'goal too close to the wall': pass_rate == 1"
       - "configuration == 'path too close to the table edge': pass_rate >= 0.6"
       - "configuration == 'obstacle added in the path': pass_rate >= 0.8"
+  - campaign: integration                 # Table 9
+    expect:
+      - pass_rate >= 0.7

@@ -7,6 +7,7 @@ import importlib
 from waiter_cli.campaigns.base import CampaignKind
 
 KINDS: dict[str, str] = {  # kind name -> the module holding its KIND (one line per kind)
+    "integration": "waiter_cli.campaigns.integration.kind",
     "manipulation": "waiter_cli.campaigns.manipulation.kind",
     "navigation": "waiter_cli.campaigns.navigation.kind",
     "navigation_scenarios": "waiter_cli.campaigns.navigation.scenarios",

@@ -51,6 +51,10 @@ class NavParams(Strict):
     final_checks: int = Field(3, ge=0)
     vx_samples: int = Field(10, ge=1)
     vth_samples: int = Field(20, ge=1)
+    min_trans_vel: float = Field(0.1, ge=0, description="DWA: slower samples that also turn slower than min_rot "
+                                 "are not moving (ROS); <= acc_x / controller_hz, else no sample from rest")
+    min_rot: float = Field(0.3, ge=0, description="DWA: minimum |w| of an in-place rotation; <= acc_theta / "
+                           "controller_hz, else no sample from rest")
     solver_iterations: int = Field(10, ge=0, description="PyBullet solver iterations while driving (0: the client's 50)")
     contact_check_s: float = Field(1.0 / 30.0, gt=0)
     drive_timestep: float = Field(1.0 / 30.0, ge=0, description="physics step while driving farther than fine_radius "
@@ -71,7 +75,8 @@ class NavParams(Strict):
                          acc_theta=self.acc_theta, sim_time=self.sim_time, occdist_bias=self.occdist_bias,
                          xy_goal_tolerance=self.xy_goal_tolerance, yaw_goal_tolerance=self.yaw_goal_tolerance,
                          controller_frequency=self.controller_hz, final_min_rot=self.final_min_rot,
-                         vx_samples=self.vx_samples, vth_samples=self.vth_samples)
+                         vx_samples=self.vx_samples, vth_samples=self.vth_samples,
+                         min_trans_vel=self.min_trans_vel, min_rot=self.min_rot)
 
 
 @dataclass

@@ -15,7 +15,7 @@ import re
 from pathlib import Path
 from typing import Callable
 
-from waiter_cli.report.table import Block, Bullets, Heading, Image, Paragraph, Table
+from waiter_cli.report.table import Block, Bullets, Heading, Html, Image, Paragraph, Table
 
 LONG = 30  # tables with more rows become LaTeX longtables (they break across pages) and fold in HTML
 LONG_CELL = 32  # text cells longer than this become numbered notes in the terminal
@@ -87,6 +87,8 @@ def to_markdown(blocks: list[Block]) -> str:
             parts.append(f"![{b.alt}]({b.src})")
         elif isinstance(b, Table):
             parts.append("\n".join(_md_table(b)))
+        elif isinstance(b, Html) and b.text:
+            parts.append("```\n" + b.text.rstrip("\n") + "\n```")
     return "\n\n".join(parts) + "\n"
 
 
@@ -143,6 +145,8 @@ def to_latex(blocks: list[Block]) -> str:
                     f"  \\caption{{{_tex_inline(b.alt)}}}", "\\end{figure}", ""]
         elif isinstance(b, Table):
             out += _tex_table(b)
+        elif isinstance(b, Html) and b.text:
+            out += ["\\begin{verbatim}", b.text.rstrip("\n"), "\\end{verbatim}", ""]
     return "\n".join(out)
 
 
@@ -214,6 +218,8 @@ def to_html(blocks: list[Block], title: str = "waiter report", base: Path | None
                        f"<figcaption>{_html_inline(b.alt)}</figcaption></figure>")
         elif isinstance(b, Table):
             out += _html_table(b)
+        elif isinstance(b, Html):
+            out.append(b.html)
     out.append("</body></html>")
     return "\n".join(out) + "\n"
 
@@ -303,4 +309,6 @@ def to_terminal(blocks: list[Block]) -> list:
             out.append(_rich_text(f"[image {b.alt}: {b.src}]", "dim"))
         elif isinstance(b, Table):
             out.append(TerminalTable(b))
+        elif isinstance(b, Html) and b.text:
+            out.append(Text(b.text.rstrip("\n")))
     return out

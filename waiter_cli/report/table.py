@@ -1,6 +1,7 @@
 """The document model of waiter's tables and reports: a document is a list of blocks.
 
-Blocks are plain dataclasses (``Heading``, ``Paragraph``, ``Bullets``, ``Image``, ``Table``);
+Blocks are plain dataclasses (``Heading``, ``Paragraph``, ``Bullets``, ``Image``, ``Table``,
+``Html``: raw HTML with a text form for the other formats);
 text in them may hold inline ```code```, ``**bold**`` and ``[text](href)`` spans. Table
 cells are strings, numbers or None; numbers keep their value (``tables.json`` is data)
 and are formatted when rendered (``Table.digits``). Renderers: :mod:`waiter_cli.report.render`.
@@ -66,9 +67,18 @@ class Table:
         return [[cell_text(r[i] if i < len(r) else "", digits[i]) for i in range(n)] for r in self.rows]
 
 
-Block = Union[Heading, Paragraph, Bullets, Image, Table]
+@dataclass
+class Html:
+    """Raw HTML (e.g. py_trees' tree), written verbatim into the HTML page; elsewhere ``text``
+    (if any) as a preformatted block."""
+
+    html: str
+    text: str = ""
+
+
+Block = Union[Heading, Paragraph, Bullets, Image, Table, Html]
 TYPES: dict[str, type] = {"heading": Heading, "paragraph": Paragraph, "bullets": Bullets, "image": Image,
-                          "table": Table}
+                          "table": Table, "html": Html}
 
 
 def num(v) -> float | None:

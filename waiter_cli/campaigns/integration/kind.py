@@ -1,0 +1,159 @@
+"""``integration``: perceive, pick, carry across the cafe, place (thesis Table 9), driven by a
+py_trees behaviour tree (:mod:`waiter_cli.integration.tree`).
+
+Task description: build the configuration's world (``thesis start``: the robot where the
+thesis put it, 0.57 m in front of the tray; ``from the cafe``: elsewhere in the cafe, the
+tree starts with GoToTrayTable), load the navigation map (``scenarios/maps/WORLD.yaml``),
+and tick the tree until it finishes. Each leaf wraps one skill; the tray is held only by
+the friction of the closed fingers while the base drives on its wheels within the
+profile's speed and acceleration limits; the place is on ``params.place.table``.
+
+Randomizations (per trial seed): the robot's start and the tray's placement jitter
+(``placement``), depth noise (``camera``, a suffixed stream per retry and per look), RANSAC
+(``ransac``), IK restarts (``ik``), OMPL (``planner``: seeded once per process, each trial
+in a fresh one), LiDAR, odometry slip and the particle filter per drive (``lidar/<leaf>``, ...).
+
+Success conditions: the tree's root succeeds (every leaf's skill returned no Failure) and no
+collision happened (the robot or the held tray against the world; the tray against its
+grippers is none). The row's ``failure_stage`` is the deepest leaf that failed in the tick
+where the root failed, ``failure_reason`` its message (the skill's ``stage: reason``),
+``skill_stage`` the skill's own stage; ``bt_ticks``, ``bt_path``; the trace of every status
+change goes to ``artifacts/trial_NNNN/bt.json`` with the final tree and what the navigator
+did on each drive (``nav_events``: replans, recoveries, in trial time).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
+from waiter_cli.campaigns.configurations import configuration_for
+from waiter_cli.campaigns.integration.params import PROFILES, IntegrationParams, make_params
+
+
+class Integration(CampaignKind):
+    name = "integration"
+    description = "perceive, pick, carry across the cafe, place, by a behaviour tree (thesis Table 9)"
+    profiles = tuple(PROFILES)
+    default_profile = "default"
+    fresh_process = True  # OMPL's global RNG is seeded once per process
+    params_model = IntegrationParams
+    key_metrics = ("sim_time_s", "carry_max_tilt_deg", "place_error_mm", "nav_time_s")
+
+    def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):
+        return make_params(profile, overrides, load)
+
+    def input_files(self, params, resolved) -> dict[str, Path]:
+        from waiter_cli.campaigns.navigation.maps import map_files
+
+        worlds = {w.name: w for w in [resolved.world] + [w for _, w in resolved.scenarios.values()]}
+        return {k: v for w in worlds.values() for k, v in map_files(params.map, w).items()}
+
+    def run_trial(self, ctx: TrialContext) -> TrialResult:
+        from waiter_cli.manipulation.planner import seed_ompl
+
+        seeded = seed_ompl(ctx.stream_seed("planner"))
+        p: IntegrationParams = ctx.params
+        conf, _ = configuration_for(p.configurations, ctx.trial)
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = _trial(ctx, p, conf)
+        out.metrics["ompl_seeded"] = int(seeded)
+        out.metrics["trial_wall_s"] = round(time.perf_counter() - t0, 3)
+        out.metrics["trial_cpu_s"] = round(time.process_time() - c0, 3)  # this process's CPU (a shared machine)
+        return out
+
+    def tables(self, rows, resolved):
+        from waiter_cli.campaigns.integration.report import integration_tables
+
+        return integration_tables(rows, resolved)
+
+    def terminal_table(self, rows, resolved):
+        from waiter_cli.campaigns.integration.report import table9
+
+        return [table9(rows, resolved)]
+
+    def plots(self, rows, out_dir, resolved, artifacts_dir):
+        from waiter_cli.campaigns.integration.report import integration_plots
+
+        return integration_plots(rows, out_dir, resolved, artifacts_dir)
+
+    def summary(self, rows):
+        from waiter_cli.campaigns.integration.report import integration_summary
+
+        return integration_summary(rows)
+
+
+def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
+    from waiter_cli.campaigns.navigation.maps import load_nav_map
+    from waiter_cli.integration.drive_leaves import end_carry
+    from waiter_cli.integration.leaves import Trial
+    from waiter_cli.integration.trace import run_tree
+    from waiter_cli.integration.tree import build
+    from waiter_cli.manipulation.skills import ArmLog
+    from waiter_cli.perception.params import PerceptionParams
+    from waiter_cli.sim.client import open_client
+    from waiter_cli.sim.planning_scene import PlanningScene
+    from waiter_cli.sim.world import build_world
+
+    scen, world = ctx.resolved.scenario_for(conf.scenario)
+    grid = load_nav_map(p.map, world)
+    pipe = PerceptionParams.model_validate(p.pipelines[conf.name])
+    t0 = time.perf_counter()
+    with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
+        sim = build_world(client, scen, world, ctx.rng("placement"))
+        scene = PlanningScene(world, obstacles=(scen.tray.table,))
+        trial = Trial(ctx, p, conf, sim, scene, grid, pipe, log=ArmLog())
+        try:
+            st = scen.robot.start  # where the robot believes it starts (no localisation before the first drive)
+            root = build(trial, conf.go_to_tray_table, (st.x, st.y, st.yaw))
+            res = run_tree(root)
+            end_carry(trial)
+        finally:
+            if trial.carry is not None:
+                trial.carry.__exit__(None, None, None)
+            scene.close()
+    wall = time.perf_counter() - t0
+    return _result(ctx, p, conf, scen, trial, res, wall)
+
+
+def _result(ctx, p, conf, scen, trial, res, wall) -> TrialResult:
+    m: dict[str, Any] = {"configuration": conf.name, "tray_table": scen.tray.table, "place_table": p.place.table,
+                         "skill_stage": "", "bt_ticks": res.bt_ticks, "bt_path": res.bt_path,
+                         "sim_time_s": round(trial.clock, 3), "nav_time_s": 0.0, "path_length_m": 0.0,
+                         "collisions": trial.collisions, "collided_with": ",".join(trial.collided_with),
+                         "carry_max_tilt_deg": float("nan"), "tray_slip_mm": float("nan"),
+                         "carry_min_clearance_m": float("nan"), "place_error_mm": float("nan"),
+                         "place_final_tilt_deg": float("nan"), "released": 0}
+    m.update(trial.metrics)
+    arm = trial.log.metrics
+    for k in ("plan_s", "ik_s", "mirrored", "perceived_yaw_deg", "approach_max_force_n", "lift_height_m",
+              "max_tilt_deg", "place_table_force_n", "final_tilt_deg", "final_height_err_mm"):
+        if k in arm:
+            m[f"arm_{k}" if not k.startswith("arm") else k] = arm[k]
+    m["build_wall_s"] = round(wall, 3)
+    arts = {}
+    if p.artifacts:
+        s = trial.samples
+        order = np.argsort(np.asarray(s["t"], float), kind="stable")
+        arts = {"t": np.asarray(s["t"], float)[order], "tilt": np.asarray(s["tilt"], float)[order],
+                "z": np.asarray(s["z"], float)[order], "phase": np.asarray(s["phase"])[order],
+                "driven": np.asarray(trial.driven, dtype=np.float32).reshape(-1, 3),
+                "phases": np.asarray([f"{n}:{a}:{b}" for n, a, b in trial.phases])}
+    arts["bt_json"] = np.frombuffer(json.dumps({
+        "trial": ctx.trial, "configuration": conf.name, "status": res.status, "ticks": res.bt_ticks,
+        "path": res.bt_path, "failure_stage": res.failure_stage, "failure_reason": res.failure_reason,
+        "events": res.events, "nav_events": trial.nav_events, "tree": res.tree_unicode,
+        "tree_html": res.tree_html}, indent=1).encode(), np.uint8)
+    if res.status != "SUCCESS":
+        return TrialResult("fail", m, res.failure_stage, res.failure_reason, arts)
+    if trial.collisions:
+        return TrialResult("fail", m, "collision", f"{trial.collisions} contact(s) with {m['collided_with']}", arts)
+    return TrialResult("pass", m, "", "", arts)
+
+
+KIND = Integration()

@@ -1,0 +1,180 @@
+"""The leaves that move the base: GoToTrayTable, MoveBack, GoToTable.
+
+A table's stance comes from the map (:func:`.geometry.stances`; at the place table the base
+is checked in 3D by the planning scene, as the pick's stance search does); the navigator
+(:class:`waiter_cli.navigation.navigator.Navigator`, its own localisation from the believed
+start; its own physics without the tray, ``carry.drive_timestep`` and
+``carry.solver_iterations`` with it) drives to the pre-stance ``carry.back_m`` behind it,
+and a slow straight drive (:func:`.motion.straight`, odometry) covers the rest, where the
+navigator's inflated costmap would not let the base come that close to a table. While the tray is carried (MoveBack to
+the end of GoToTable) the :class:`.motion.CarryMonitor` samples it; the held tray against
+the robot is no collision, against anything else it is. The believed base pose (blackboard
+``base_belief``) is the navigator's estimate composed with the odometry of straight drives.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from py_trees.common import Access
+
+from waiter_cli.skills import Failure
+
+from .geometry import stances
+from .leaves import SkillLeaf, Trial
+from .motion import CarryMonitor, compose, straight
+
+
+def _navigate(leaf: SkillLeaf, goal, belief, held=()):
+    """Navigator from ``belief`` to ``goal``; (estimate, None) or (None, Failure)."""
+    from waiter_cli.navigation.navigator import Navigator, driven_length
+    from waiter_cli.navigation.skill import nav_failure
+
+    t = leaf.trial
+    rngs = {k: t.ctx.rng(f"{k}/{leaf.name}") for k in ("lidar", "camera", "odometry", "pf")}
+    nav = t.p.nav
+    if held:  # carrying: the camera where LookUp pointed it (the held tray out of its view), the carry's physics
+        c = t.p.carry
+        nav = nav.model_copy(update={"ptu_pan": t.p.look_up.pan, "ptu_tilt": t.p.look_up.tilt,
+                                     "drive_timestep": c.drive_timestep, "solver_iterations": c.solver_iterations})
+    res = Navigator(t.sim, t.grid, nav, rngs, belief, held=held).go_to(goal)
+    t.nav_events += [(round(t.clock + s, 2), leaf.name, what) for s, what in res.events]
+    t.phase("drive", res.sim_s)
+    t.collided(res.collisions, res.collided_with)
+    m = t.metrics
+    m["nav_time_s"] = round(m.get("nav_time_s", 0.0) + res.sim_s, 2)
+    m["path_length_m"] = round(m.get("path_length_m", 0.0) + driven_length(res.driven), 3)
+    m["replans"] = m.get("replans", 0) + res.replans
+    m["recoveries"] = m.get("recoveries", 0) + res.recoveries
+    if not held:
+        t.driven += [(float(x), float(y), float("nan")) for x, y, _ in res.driven]
+    fail = nav_failure(res)
+    return (None, fail) if fail is not None else (tuple(float(v) for v in res.estimate), None)
+
+
+def _straight(leaf: SkillLeaf, belief, held=(), **kw):
+    t = leaf.trial
+    s = straight(t.sim, t.ctx.rng(f"odometry/{leaf.name}"), acc=t.p.nav.acc_x, held=held, **kw)
+    t.phase("drive", s.sim_s)
+    t.collided(s.collisions, s.collided_with)
+    t.metrics["path_length_m"] = round(t.metrics.get("path_length_m", 0.0) + abs(s.travelled_m), 3)
+    if not held:
+        t.driven += [(x, y, float("nan")) for x, y, _ in s.truth]
+    belief = compose(belief, s.odom_delta)
+    if s.collisions:
+        return belief, Failure("collision", f"{s.collisions} contact(s) with {','.join(s.collided_with)}")
+    return belief, None
+
+
+class GoToTrayTable(SkillLeaf):
+    """From anywhere in the world to ``pick_stance_m`` in front of the tray's table."""
+
+    keys = (("base_belief", Access.WRITE),)
+
+    def act(self):
+        t = self.trial
+        table = t.sim.scenario.tray.table
+        belief = self.bb.base_belief
+        st = stances(t.sim.world, table, (t.p.pick_stance_m, 0.0), t.p.carry.back_m, belief[:2],
+                     t.p.carry.stance_margin_m)
+        if not st:
+            return Failure("reach", f"no free stance in front of {table}")
+        est, fail = _navigate(self, st[0].pre, belief)
+        if fail is not None:
+            return fail
+        belief, fail = _straight(self, est, speed=t.p.carry.dock_speed, distance=t.p.carry.back_m)
+        self.bb.base_belief = belief
+        return fail or f"at {table}"
+
+
+def start_carry(t: Trial, skip=()) -> CarryMonitor:
+    hx = abs(t.sim.tray_model.handles.plus_x[0])
+    hy = t.p.carry.tray_half_width_m
+    box = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
+    from .geometry import outline
+    pts = outline(box, (0.0, 0.0, 0.0))
+    t.carry = CarryMonitor(t.sim, pts, t0=t.clock, period_s=t.p.carry.sample_s, skip_clearance=skip).__enter__()
+    return t.carry
+
+
+def end_carry(t: Trial) -> None:
+    """Stop the carry monitor; its samples into the trial's (phase ``carry``) and the carry metrics."""
+    mon, t.carry = t.carry, None
+    if mon is None:
+        return
+    mon.__exit__(None, None, None)
+    s = mon.s
+    t.samples["t"] += s.t
+    t.samples["tilt"] += s.tilt
+    t.samples["z"] += s.z
+    t.samples["phase"] += ["carry"] * len(s.t)
+    t.driven += [(x, y, a) for (x, y), a in zip(s.path, s.tilt)]
+    m = t.metrics
+    m["carry_max_tilt_deg"] = round(max(s.tilt), 3) if s.tilt else float("nan")
+    m["tray_slip_mm"] = round(max(s.slip_mm), 2) if s.slip_mm else float("nan")
+    if s.clearance_m:
+        i = int(np.argmin(s.clearance_m))
+        m["carry_min_clearance_m"] = round(s.clearance_m[i], 3)
+        m["carry_nearest"] = s.nearest[i]
+
+
+def carry_failure(t: Trial) -> Failure | None:
+    """The tray slipped in the grippers, tilted too far, or fell (a held-tray contact is a collision)."""
+    s, c = t.carry.s, t.p.carry
+    if s.slip_mm and max(s.slip_mm) > c.slip_mm:
+        return Failure("slip", f"the tray moved {max(s.slip_mm):.0f} mm in the grippers while carried")
+    if s.tilt and max(s.tilt) > c.tilt_deg:
+        return Failure("tilt", f"the tray tilted {max(s.tilt):.1f} deg while carried")
+    return None
+
+
+class MoveBack(SkillLeaf):
+    """Reverse straight from the tray table with the tray held (thesis: 0.5 m/s for 2 s)."""
+
+    keys = (("base_belief", Access.WRITE),)
+
+    def act(self):
+        t = self.trial
+        mb = t.p.move_back
+        mon = start_carry(t, skip=(t.sim.scenario.tray.table,))
+        belief, fail = _straight(self, self.bb.base_belief, held=("tray",), speed=-mb.speed, seconds=mb.seconds)
+        mon.skip = ()
+        self.bb.base_belief = belief
+        return fail or carry_failure(t) or f"backed {mb.speed:.2f} m/s for {mb.seconds:.1f} s"
+
+
+class GoToTable(SkillLeaf):
+    """Carry the tray to the stance at ``params.place.table`` (the target: the top's centre)."""
+
+    keys = (("base_belief", Access.WRITE), ("picked", Access.READ), ("place_target", Access.WRITE))
+
+    def act(self):
+        t = self.trial
+        table, world = t.p.place.table, t.sim.world
+        held = self.bb.picked.held
+        bottom = held.tray_in_base[2, 3] + t.p.manipulation.sequence.lift_m  # the carried tray, believed
+        if world.surface_height(table) > bottom - 0.01:
+            return Failure("reach", f"{table}'s surface ({world.surface_height(table):.3f} m) is not below the "
+                           f"carried tray ({bottom:.3f} m); raising the tray for the carry is not built")
+        belief = self.bb.base_belief
+        clear = t.p.manipulation.stance.base_clearance_m  # the base as the pick's stance search checks it
+        st = stances(world, table, (held.tray_in_base[0, 3], held.tray_in_base[1, 3]), t.p.carry.back_m,
+                     belief[:2], t.p.carry.stance_margin_m,
+                     base_free=lambda pose: not t.scene.base_collisions(*pose, clearance=clear))
+        if not st:
+            return Failure("reach", f"no free stance at {table} for the tray held "
+                           f"{held.tray_in_base[0, 3]:.2f} m ahead")
+        self.bb.place_target = st[0].target
+        if t.carry is None:
+            start_carry(t)
+        est, fail = _navigate(self, st[0].pre, belief, held=("tray",))
+        if fail is not None:
+            return fail
+        fail = carry_failure(t)
+        if fail is not None:
+            return fail
+        t.carry.skip = (table,)  # the tray goes over the table top now
+        belief, fail = _straight(self, est, held=("tray",), speed=t.p.carry.dock_speed, distance=t.p.carry.back_m)
+        self.bb.base_belief = belief
+        fail = fail or carry_failure(t)
+        end_carry(t)
+        return fail or f"at {table}"

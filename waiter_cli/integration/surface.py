@@ -1,0 +1,63 @@
+"""PlaceTray's look at the target table: its surface as a plane in the depth cloud.
+
+The PTU points at the table (``params.place.look``), one depth frame is taken and expressed
+in the base frame by the robot's kinematics; the points over the table's outline from the
+map (shrunk by 2 cm) and below the carried tray's bottom (the tray itself is in view) are
+fitted with the perception pipeline's RANSAC plane. The surface height must agree with the
+map within ``surface_tolerance_m`` (else ``Failure("surface", ...)``): the place lowers the
+tray by the map's height (``manipulation.skills.place``), so a table that is not where the
+map says is refused before the arms move. The height found is the row's ``surface_err_mm``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from waiter_cli.skills import Failure
+
+
+def perceive_surface(t, table: str, belief, picked):
+    from waiter_cli.kinematics.phoebe import shared_kinematics
+    from waiter_cli.perception.params import PlaneParams
+    from waiter_cli.perception.stages import ransac_plane
+    from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
+
+    from .geometry import table_top
+
+    sim, p = t.sim, t.p
+    look = p.place.look
+    pan0, tilt0 = sim.robot.ptu_angles()
+    sim.robot.set_ptu(look.pan, look.tilt)
+    sim.step_seconds(p.ptu_settle_s)
+    t.phase("look", p.ptu_settle_s)
+    cam = DepthCamera(sim.client, sim.scenario.sensors.camera)
+    frame = cam.capture(camera_pose_world(sim), t.ctx.rng("camera/surface"))
+    pts = to_frame(frame.points, shared_kinematics().camera_pose(*sim.robot.ptu_angles()))
+    sim.robot.set_ptu(pan0, tilt0)
+    # the table's outline from the map, in the base frame the robot believes
+    bx, by, byaw = belief
+    top = table_top(sim.world, table)
+    c, s = math.cos(byaw), math.sin(byaw)
+    wx, wy = bx + c * pts[:, 0] - s * pts[:, 1], by + s * pts[:, 0] + c * pts[:, 1]
+    inside = top.distance(np.stack([wx, wy], axis=1)) <= 0.0
+    if top.radius > 0:
+        inside &= np.hypot(wx - top.x, wy - top.y) <= top.radius - 0.02
+    else:
+        loc_x = np.abs(math.cos(top.yaw) * (wx - top.x) + math.sin(top.yaw) * (wy - top.y))
+        loc_y = np.abs(-math.sin(top.yaw) * (wx - top.x) + math.cos(top.yaw) * (wy - top.y))
+        inside &= (loc_x <= top.half[0] - 0.02) & (loc_y <= top.half[1] - 0.02)
+    tray_bottom = float(picked.held.tray_in_base[2, 3] + p.manipulation.sequence.lift_m)  # as the pick believes
+    cand = pts[inside & (pts[:, 2] > 0.2) & (pts[:, 2] < tray_bottom - 0.01)]
+    plane = ransac_plane(cand, PlaneParams(iterations=200, threshold=0.004, max_tilt_deg=10.0, min_inliers=50),
+                         t.ctx.rng("ransac/surface")) if len(cand) >= 50 else None
+    if plane is None:
+        return Failure("surface", f"{table}'s surface not found in the depth cloud ({len(cand)} points over it)")
+    z = float(plane.centre[2])
+    mapped = sim.world.surface_height(table)
+    t.metrics["surface_err_mm"] = round(1000 * (z - mapped), 2)
+    if abs(z - mapped) > p.place.surface_tolerance_m:
+        return Failure("surface", f"{table}'s surface seen at {z:.3f} m, the map says {mapped:.3f} m")
+    return z
+
