@@ -1,8 +1,9 @@
 """Manipulation benchmark: wall time of one trial split into perception, IK, planning and
 execution, and planning-time medians per OMPL planner on the pick's planning problem
-(down pose -> pre-grasp of Tray1, in the planning scene).
+(down pose -> pre-grasp of Tray1, in the planning scene, at the stance 0.50 m from the tray the
+default profile aligns to). The trial split includes the alignment (stance search, drive, re-look).
 
-    python benchmarks/manipulation.py [--trials 2] [--repeats 5]
+    python benchmarks/manipulation.py [--trials 6] [--repeats 5]   (--repeats 0: trials only)
 """
 
 from __future__ import annotations
@@ -15,18 +16,35 @@ import numpy as np
 
 
 def trial_split(trials: int) -> None:
+    """``trials`` Table 6 trials (half Tray1, half Tray2), each in this process one after
+    the other, with their wall time split; then the medians (issue 11: median trial wall
+    <= 15 s, alignment included)."""
     from waiter_cli.campaigns.loading import load_campaign
     from waiter_cli.runner.worker import quiet_fds, run_one
 
     res = load_campaign("manipulation")
-    total = res.params.configurations[0].trials
-    for i in [0, total][:trials] + list(range(1, max(0, trials - 2) + 1)):
+    n1 = res.params.configurations[0].trials
+    picks = [i for k in range((trials + 1) // 2) for i in (k, n1 + k)][:trials]
+    keys = ("trial_wall_s", "perception_s", "align_wall_s", "ik_s", "plan_s", "exec_s")
+    cols: dict[str, list[float]] = {k: [] for k in keys}
+    for i in picks:
         with quiet_fds():
             row, _ = run_one(res, i)
-        plan, ik, per, ex = (row.get(k, 0.0) for k in ("plan_s", "ik_s", "perception_s", "exec_s"))
-        print(f"trial {i:3d} {row['configuration']}: {row['status']:4s} wall {row['wall_s']:.2f} s = perception "
-              f"{per:.2f} + IK/candidates {ik:.2f} + planning {plan:.2f} + execution {ex:.2f} (+ setup) "
-              f"{row.get('failure_stage', '')}")
+        vals = {k: float(row.get(k, 0.0) or 0.0) for k in keys}
+        for k in keys:
+            cols[k].append(vals[k])
+        print(f"trial {i:3d} {row['configuration']}: {row['status']:4s} wall {vals['trial_wall_s']:.2f} s = perception "
+              f"{vals['perception_s']:.2f} + alignment {vals['align_wall_s']:.2f} + IK/grasp search {vals['ik_s']:.2f} "
+              f"+ planning {vals['plan_s']:.2f} + execution {vals['exec_s']:.2f} (+ setup) {row.get('failure_stage', '')}")
+    med = {k: statistics.median(v) for k, v in cols.items() if v}
+    print(f"median over {len(picks)} trials: wall {med['trial_wall_s']:.2f} s (target <= 15 s), perception "
+          f"{med['perception_s']:.2f}, alignment {med['align_wall_s']:.2f}, IK/grasp search {med['ik_s']:.2f}, "
+          f"planning {med['plan_s']:.2f}, execution {med['exec_s']:.2f}")
+    try:
+        import os
+        print(f"load average while measuring: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
+    except OSError:
+        pass
 
 
 def planner_medians(repeats: int) -> None:
@@ -40,6 +58,7 @@ def planner_medians(repeats: int) -> None:
     seed_ompl(1)
     scen, world = load_scenario("cafe_manipulation", REPO_ROOT / "campaigns" / "_.yaml")
     st = scen.robot.start
+    st = st.model_copy(update={"y": st.y + 0.07})  # the aligned stance (0.50 m from the tray), as the pick plans it
     T = np.eye(4)
     T[:3, 3] = (scen.tray.pose.x, scen.tray.pose.y, world.surface_height(scen.tray.table))
     ps = PlanningScene(world, (st.x, st.y, st.yaw), "tray1.urdf", T)
@@ -63,10 +82,12 @@ def planner_medians(repeats: int) -> None:
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
-    ap.add_argument("--trials", type=int, default=2)
+    ap.add_argument("--trials", type=int, default=6)
     ap.add_argument("--repeats", type=int, default=5)
     a = ap.parse_args()
     t0 = time.perf_counter()
-    planner_medians(a.repeats)
+    ap_planners = a.repeats > 0
+    if ap_planners:
+        planner_medians(a.repeats)
     trial_split(a.trials)
     print(f"total {time.perf_counter() - t0:.1f} s")

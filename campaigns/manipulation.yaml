@@ -1,9 +1,12 @@
 # Thesis Table 6: lift a tray with both arms, keep it level, set it down; 30 trials per tray.
 # Trials 0..29 run Tray1 (flat tab handles), 30..59 Tray2 (raised bridge handles).
+# The robot starts at the thesis's 0.57 m from the tray; the default profile searches a
+# stance from the perceived handles, drives there on its wheels (odometry) and looks again
+# before the pick (columns stance_*, align_s, align_residual_*, true_residual_* for scoring).
 # Noise per trial: depth-camera noise (as in the perception campaign), base pose offset
-# (+-5 mm, +-3 deg yaw) and tray placement jitter (+-1 cm, +-2 deg), see
-# scenarios/cafe_manipulation.yaml. `--profile thesis` runs the thesis's method
-# (results in results/manipulation-thesis/).
+# (+-5 mm, +-3 deg yaw), tray placement jitter (+-1 cm, +-2 deg), odometry slip, see
+# scenarios/cafe_manipulation.yaml. `--profile thesis` runs the thesis's method from the
+# fixed 0.57 m stance, no alignment (results in results/manipulation-thesis/).
 name: manipulation
 kind: manipulation
 description: dual-arm tray pick and place, Tray1 and Tray2 (thesis Table 6)

@@ -5,9 +5,10 @@
 # results/<campaign>-thesis/ and results/<campaign>-fast/, beside those of suite `thesis`.
 # The expectations are the thesis's results (see suites/thesis.yaml): do the thesis's methods,
 # rebuilt here, do at least as well as they did on Phoebe?
-# Table 9 (integration) joins when its campaign kind is built.
+# Table 6 runs under the thesis's conditions (campaigns/manipulation_thesis.yaml: 0.57 m,
+# facing the tray, careful placement, a table-only planning scene); Table 9 with the thesis's tree.
 name: thesis-profiles
-description: thesis Tables 5-8 with the thesis's profiles (thesis, fast)
+description: thesis Tables 5-9 with the thesis's profiles (thesis, fast)
 campaigns:
   - campaign: perception
     profile: thesis
@@ -19,7 +20,7 @@ campaigns:
     profile: thesis
     expect:
       - pass_rate == 1
-  - campaign: manipulation
+  - campaign: manipulation_thesis
     profile: thesis
     expect:
       - "configuration == 'Tray1': pass_rate >= 0.8"
@@ -36,3 +37,7 @@ campaigns:
       - "configuration == 'goal too close to the wall': pass_rate == 1"
       - "configuration == 'path too close to the table edge': pass_rate >= 0.6"
       - "configuration == 'obstacle added in the path': pass_rate >= 0.8"
+  - campaign: integration                 # Table 9: 14/20
+    profile: thesis
+    expect:
+      - pass_rate >= 0.7

@@ -20,11 +20,14 @@ from waiter_cli.skills import Failure
 
 ORIGIN = REPO_ROOT / "campaigns" / "_.yaml"
 SMALL = {"sensors": {"camera": {"width": 320, "height": 240}}}
+# the pick tests stand where the default profile's alignment puts the robot (0.50 m from the
+# tray; the shipped scene starts at the thesis's 0.57 m, from where tray1's lift is out of reach)
+STANCE = {"x": 2.0, "y": 5.45, "yaw": 1.5707963}
 
 
 def _scene(model="tray1"):
     scen, world = load_scenario({"extends": "cafe_manipulation", "tray": {"model": model, "jitter": {"xy": 0.0, "yaw_deg": 0.0}},
-                                 "robot": {"start_jitter": {"xy": 0.0, "yaw_deg": 0.0}}, **SMALL}, ORIGIN)
+                                 "robot": {"start_jitter": {"xy": 0.0, "yaw_deg": 0.0}, "start": STANCE}, **SMALL}, ORIGIN)
     return scen, world
 
 
@@ -66,9 +69,10 @@ def test_scene_detects_a_gripper_inside_the_tray():
         ps.close()
 
 
-def pick_with(handle_shift, model="tray1", then_place=False):
+def pick_with(handle_shift, model="tray1", then_place=False, surface_dz=None):
     """The pick skill (then place, if asked) on the shipped scene without jitter, from the
-    ground-truth handle points moved by ``handle_shift``: (pick result, place result, log)."""
+    ground-truth handle points moved by ``handle_shift``: (pick result, place result, log).
+    ``surface_dz``: place onto a perceived surface this far from the table's true height."""
     from waiter_cli.manipulation.skills import ArmLog, pick, place
 
     seed_ompl(5)
@@ -84,7 +88,8 @@ def pick_with(handle_shift, model="tray1", then_place=False):
             picked = pick(sim, ps, params, np.random.default_rng(0), h["right"] + handle_shift,
                           h["left"] + handle_shift, log)
             if then_place and not isinstance(picked, Failure):
-                placed = place(sim, ps, picked)
+                z = None if surface_dz is None else world.surface_height(scen.tray.table) + surface_dz
+                placed = place(sim, ps, picked, surface_z=z)
         finally:
             ps.close()
     return picked, placed, log

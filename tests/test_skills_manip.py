@@ -72,14 +72,17 @@ def test_pick_out_of_reach_returns_an_ik_failure():
 
 
 def test_pick_then_place_on_the_shipped_scene_passes():
-    picked, placed, log = pick_with(np.zeros(3), then_place=True)
+    # placed onto the surface as a caller perceived it (here: exactly), the guarded lowering
+    # stops when the table takes the tray, so it is let go resting, not dropped
+    picked, placed, log = pick_with(np.zeros(3), then_place=True, surface_dz=0.0)
     assert isinstance(picked, Picked), picked
     assert picked.held.table == "tray_table" and picked.held.q_right.shape == (7,)
     assert isinstance(placed, Placed), placed
     assert placed.table == "tray_table" and placed.log is log
     m = log.metrics
-    assert list(m)[-7:] == ["place_table_force_n", "final_tilt_deg", "final_height_err_mm",
+    assert list(m)[-8:] == ["place_table_force_n", "release_height_mm", "final_tilt_deg", "final_height_err_mm",
                             "max_tilt_deg", "max_roll_deg", "max_pitch_deg", "sim_time_s"]
+    assert 0.0 <= m["release_height_mm"] <= 3.0, m["release_height_mm"]
     assert 0.05 <= m["lift_height_m"] <= 0.08 and m["max_tilt_deg"] <= 3.0
     assert abs(m["final_height_err_mm"]) <= 5.0
     assert {"lift", "hold", "place", "release", "down"} <= set(log.monitor.stage)

@@ -125,10 +125,11 @@ def test_unknown_suite_name_lists_the_shipped_ones(tmp_path):
 def test_shipped_suites_load(name):
     loaded = load_suite(name)
     kinds = [r.campaign.kind for r in loaded.campaigns]
-    assert kinds == ["perception", "perception", "manipulation", "navigation", "navigation_scenarios"]
+    thesis = ["perception", "perception", "manipulation", "navigation", "navigation_scenarios"]
+    assert kinds == thesis + (["integration"] if name != "smoke" else [])
     assert all(r.campaign.expect for r in loaded.campaigns)
     if name == "thesis-profiles":
-        assert [r.campaign.profile for r in loaded.campaigns] == ["thesis", "thesis", "thesis", "fast", "fast"]
+        assert [r.campaign.profile for r in loaded.campaigns] == ["thesis", "thesis", "thesis", "fast", "fast", "thesis"]
     if name == "smoke":
         assert loaded.total_trials <= 40
 
@@ -138,7 +139,7 @@ def test_validate_checks_suite_files(tmp_path, suite_dir):
 
     shipped = sorted(str(p) for p in (REPO_ROOT / "suites").glob("*.yaml"))
     res = invoke("validate", *shipped)
-    assert res.exit_code == 0 and res.output.count("(suite of 5 campaigns)") == len(shipped) == 3, res.output
+    assert res.exit_code == 0 and res.output.count(" campaigns)") == len(shipped) == 3, res.output
     (suite_dir / "s.yaml").write_text("name: s\ncampaigns:\n  - campaign: a.yaml\n    expect: [pass_rate >= x]\n")
     res = invoke("validate", suite_dir / "s.yaml")
     assert res.exit_code == 2 and "s.yaml:4: campaigns[0].expect[0]: expected a number" in res.output

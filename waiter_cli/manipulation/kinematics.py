@@ -23,6 +23,7 @@ import pinocchio as pin
 from waiter_cli.kinematics.phoebe import ARM_JOINTS, mirror_pose, mirror_right_to_left, urdf_path
 
 SIDES = ("right", "left")
+IK_STALL = 0.98  # _solve stops when 25 iterations cut the error by less than 2 %
 
 
 def quat_xyzw_to_matrix(q) -> np.ndarray:
@@ -114,6 +115,13 @@ class ArmModel:
         self.lower = np.array(self.model.lowerPositionLimit)
         self.upper = np.array(self.model.upperPositionLimit)
         self.frame_ids = {self.model.frames[i].name: i for i in range(len(self.model.frames))}
+        # the arm's reach bound: no configuration puts the ee farther from the first joint
+        # than the sum of the link lengths between the joints and on to the ee (triangle
+        # inequality), so a goal beyond it is out of reach without any iteration
+        pin.framesForwardKinematics(self.model, self.data, pin.neutral(self.model))
+        self.shoulder = np.array(self.data.oMi[1].translation)
+        lengths = [np.linalg.norm(self.model.jointPlacements[j].translation) for j in range(2, self.model.njoints)]
+        self.reach = float(sum(lengths) + np.linalg.norm(self.model.frames[self.fid].placement.translation))
 
     def fk(self, q) -> np.ndarray:
         pin.framesForwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
@@ -126,6 +134,7 @@ class ArmModel:
     def _solve(self, T_goal: pin.SE3, q0, iters, damping, pos_tol, rot_tol, rot_weight):
         q = np.clip(np.asarray(q0, dtype=float), self.lower, self.upper)
         W = np.diag([1.0, 1.0, 1.0, rot_weight, rot_weight, rot_weight])
+        last = np.inf
         for it in range(iters):
             pin.framesForwardKinematics(self.model, self.data, q)
             cur = self.data.oMf[self.fid]
@@ -134,6 +143,11 @@ class ArmModel:
             pe, re = np.linalg.norm(err[:3]), np.linalg.norm(err[3:])
             if pe < pos_tol and re < rot_tol:
                 return q, pe, re, it
+            cost = pe + 0.1 * re
+            if it % 25 == 0:  # stuck in a local minimum (at a limit or a singularity): stop early
+                if it > 0 and cost > IK_STALL * last:
+                    return q, pe, re, it
+                last = cost
             pin.computeJointJacobians(self.model, self.data, q)
             J = pin.getFrameJacobian(self.model, self.data, self.fid, pin.LOCAL_WORLD_ALIGNED)
             Jw, ew = W @ J, W @ err
@@ -152,6 +166,9 @@ class ArmModel:
         to the seed wins."""
         goal = pin.SE3(np.asarray(T_goal)[:3, :3].copy(), np.asarray(T_goal)[:3, 3].copy())
         seeds = [np.zeros(7) if q_seed is None else np.asarray(q_seed, dtype=float)]
+        gap = float(np.linalg.norm(goal.translation - self.shoulder)) - self.reach
+        if gap > pos_tol:  # beyond the arm's reach bound: no seed can converge
+            return IKResult(False, np.clip(seeds[0], self.lower, self.upper), gap, float("inf"), 0, 0)
         if rng is not None:
             lo, hi = self.lower + margin, self.upper - margin
             seeds += [rng.uniform(lo, hi) for _ in range(restarts)]
@@ -169,6 +186,15 @@ class ArmModel:
             elif best_res is None or (not best_res.ok and pe + 0.05 * re < best_res.pos_err + 0.05 * best_res.rot_err):
                 best_res = res
         return best_res
+
+
+def manipulability(arm: ArmModel, q) -> float:
+    """Yoshikawa's index of the ee's translation, sqrt(det(J J^T)) (m^3; 0 at a singularity)."""
+    q = np.asarray(q, dtype=float)
+    pin.computeJointJacobians(arm.model, arm.data, q)
+    pin.framesForwardKinematics(arm.model, arm.data, q)
+    J = pin.getFrameJacobian(arm.model, arm.data, arm.fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+    return float(np.sqrt(max(0.0, np.linalg.det(J @ J.T))))
 
 
 @functools.cache

@@ -8,7 +8,14 @@ Profiles:
 * ``default`` -- this project's best: the robust perception (with the tray-model handle
   fit), the grasp turned with the perceived tray yaw, the mirror method used only when
   ``mirror_valid`` says it holds (else the left arm gets its own IK), finer Cartesian
-  steps, place -0.065 m (released ~5 mm above the table, allowing for grasp sag), tilt tolerance 3 deg.
+  steps, the place a guarded lowering that stops when the table takes the tray's weight
+  (released resting, not dropped), tilt tolerance 3 deg, the mirror method only when it is
+  essentially exact (1 mm, 0.5 deg), free-space plans padded 1 cm from the perceived tray;
+  before the pick a stance search and a drive to it (``align``), and a grasp search over a
+  small family of orientations per handle (``grasps``).
+* ``thesis`` keeps the robot where it stands (no alignment) and the one fixed grasp, and
+  plans in a scene holding only the table ("No extra obstacle has been added in the
+  planning scene except the table", thesis section 5.3): ``planning_scene: table``.
 """
 
 from __future__ import annotations
@@ -28,6 +35,10 @@ class PlannerParams(Strict):
     attempts: int = Field(2, ge=1)
     simplify: bool = True
     resolution: float = Field(0.01, gt=0, lt=1, description="rad between motion checks")
+    tray_padding_m: float = Field(0.01, ge=0, description=(
+        "free-space plans keep this from the perceived tray on top of the scene margin (as far as start and goal allow)"))
+    table_padding_m: float = Field(0.02, ge=0, description=(
+        "free-space plans keep this from the table (its pose comes from the map and the believed base pose)"))
 
 
 class MotionParams(Strict):
@@ -42,7 +53,11 @@ class MotionParams(Strict):
 class SequenceParams(Strict):
     approach_m: float = 0.054
     lift_m: float = 0.075
-    place_m: float = 0.065
+    place_m: float = Field(0.075, description="lowering from the hold (checked by the grasp search; = lift_m: back to the table)")
+    place_overtravel_m: float = Field(0.008, ge=0, description=(
+        "place_until_contact: how much further the guarded lowering may go to find the table (grasp sag)"))
+    place_until_contact: bool = Field(True, description="stop the lowering when the table takes the tray's weight")
+    place_contact_frac: float = Field(0.5, gt=0, le=1, description="share of the tray's weight on the table that ends the lowering")
     retreat_m: float = 0.054
     hold_s: float = Field(2.0, ge=0)
     gripper_force: float = Field(20.0, gt=0)
@@ -60,13 +75,78 @@ class Tolerances(Strict):
     level_deg: float = Field(2.0, gt=0, description="max tilt of the tray resting on the table at the end")
     on_table_m: float = Field(0.005, gt=0, description="tray frame within this of the table surface at the end")
     place_force_n: float = Field(15.0, gt=0, description="robot pressing on the table harder than this = place collision")
-    mirror_pos_m: float = 0.004
-    mirror_rot_deg: float = 2.0
+    mirror_pos_m: float = Field(0.001, gt=0, description=(
+        "the mirror method only when it is essentially exact (left goal within this of the mirror pose), else own IK"))
+    mirror_rot_deg: float = Field(0.5, gt=0)
+
+
+class GraspParams(Strict):
+    """The family of grasps tried per handle (``manipulation.grasps``): the style's nominal
+    orientation turned by every combination of these offsets (deg) about the approach
+    frame's axes; ``search: false`` tries the nominal one only (the thesis)."""
+
+    search: bool = True
+    yaw_deg: list[float] = Field(default_factory=lambda: [0.0],
+                                 description="approach direction turned about the vertical (no style allows it today)")
+    pitch_deg: list[float] = Field(default_factory=lambda: [0.0, 6.0],
+                                   description="approach tilted down (+) about the horizontal across it")
+    roll_deg: list[float] = Field(default_factory=lambda: [0.0, 4.0],
+                                  description="gripper turned about its approach axis")
+    ik_tries: int = Field(4, ge=1, description="IK solutions (random restarts) evaluated per grasp")
+    min_joint_margin: float = Field(0.03, ge=0, description="rad every joint keeps from its limits along the sequence")
+    joint_margin_ref: float = Field(0.30, gt=0, description="rad of joint-limit margin that counts as full margin")
+    manipulability_ref: float = Field(0.02, gt=0, description="Yoshikawa index (m^3) that counts as full margin")
+    clearance_ref: float = Field(0.03, gt=0, description="m of arm-table clearance that counts as full margin")
+
+
+class StanceParams(Strict):
+    """The online stance search (``manipulation.stance``): candidate base poses that face the
+    perceived tray squarely, at these distances (tray centre from base_footprint) and
+    lateral offsets."""
+
+    distance_m: tuple[float, float] = Field((0.40, 0.66), description="range of tray-centre distances searched")
+    distance_step_m: float = Field(0.02, gt=0)
+    lateral_m: list[float] = Field(default_factory=lambda: [0.0, -0.03, 0.03],
+                                   description="tray-centre offsets across the base tried (after every distance at 0)")
+    base_clearance_m: float = Field(0.02, ge=0, description="the base (arms down) keeps this from every world object")
+    cartesian_step_m: float = Field(0.01, gt=0, description="eef step of the search's Cartesian checks (coarser than the pick's)")
+    ik_tries: int = Field(2, ge=1, description="IK solutions evaluated per candidate (the pick then tries grasps.ik_tries)")
+    good_enough: float = Field(0.8, gt=0, description="stop early at a stance scoring this (0..1 scale)")
+    robust: bool = Field(True, description=(
+        "a stance must keep the sequence feasible at every corner of the alignment residual (else: reach)"))
+    robust_candidates: int = Field(4, ge=1, description="feasible stances (best first) tried for robustness")
+
+
+class AlignParams(Strict):
+    """Driving to the stance on the wheels (``sim.base_motion``): turn, drive, turn on
+    odometry, then a re-look and at most ``corrections`` more drives."""
+
+    v_max: float = Field(0.08, gt=0, description="m/s")
+    w_max: float = Field(0.35, gt=0, description="rad/s")
+    k_lin: float = Field(1.5, gt=0, description="1/s: forward speed per m of remaining distance")
+    k_ang: float = Field(2.0, gt=0, description="1/s: turn rate per rad of remaining heading")
+    pos_tol_m: float = Field(0.002, gt=0, description="odometry goal tolerance of a drive segment")
+    yaw_tol_deg: float = Field(0.3, gt=0)
+    min_move_m: float = Field(0.004, ge=0, description="stances closer than this (and min_turn_deg) are not driven to")
+    min_turn_deg: float = Field(0.5, ge=0)
+    residual_m: float = Field(0.006, gt=0, description="re-looked stance error that triggers one more correction")
+    residual_deg: float = Field(1.0, gt=0)
+    corrections: int = Field(1, ge=0)
+    segment_timeout_s: float = Field(20.0, gt=0, description="simulated s per segment before it is an align failure")
+    backoff_m: list[float] = Field(default_factory=lambda: [0.0, 0.08, 0.15],
+                                   description="turn this far before the stance and drive the rest straight, first collision-free wins")
+    path_step_m: float = Field(0.02, gt=0, description="spacing of the base collision checks along the motion")
 
 
 class ManipulationParams(Strict):
     """What the dual-arm pick and place use (the campaign adds its configurations and perception)."""
 
+    align: bool = Field(True, description="search a stance from the perceived handles and drive there before the pick")
+    grasps: GraspParams = GraspParams()
+    stance: StanceParams = StanceParams()
+    drive: AlignParams = AlignParams()
+    planning_scene: Literal["table_and_tray", "table"] = Field("table_and_tray", description=(
+        "what the planning scene holds besides the robot: the table and the perceived tray, or the table only (the thesis)"))
     mirror: Literal["strict", "checked"] = "checked"
     follow_tray_yaw: bool = True
     ik_restarts: int = Field(12, ge=0)
@@ -80,10 +160,13 @@ class ManipulationParams(Strict):
 PROFILES: dict[str, dict[str, Any]] = {
     "default": {},
     "thesis": {
+        "align": False,
+        "planning_scene": "table",
+        "grasps": {"search": False, "min_joint_margin": 0.0},  # MoveIt checks the joint limits, no margin
         "mirror": "strict",
         "follow_tray_yaw": False,
         "motion": {"eef_step": 0.01, "jump_threshold": 0.5},
-        "sequence": {"place_m": 0.060},
+        "sequence": {"place_m": 0.060, "place_until_contact": False},
         "tolerances": {"tilt_deg": 5.0},
     },
 }

@@ -2,8 +2,9 @@
 internals of ``manipulation.skills``; PyBullet only through ``sim.arm_exec`` and the
 planning scene).
 
-``PickPlace.pick``: perceived handles -> grasp targets (+ tray yaw) -> IK right pre-grasp ->
-mirror (checked or strict) -> OMPL plan both arms to pre-grasp -> open -> Cartesian approach
+``PickPlace.pick``: perceived handles -> grasp search (``manipulation.grasps``: a family of
+grasp orientations per handle style, IK right pre-grasp, mirror (checked or strict) or the
+left arm's own IK, the whole Cartesian sequence checked, the best margin wins) -> OMPL plan both arms to pre-grasp -> open -> Cartesian approach
 -> close -> grasp check -> synchronous lift -> hold. ``PickPlace.place``: synchronous
 lowering onto a table -> open -> retreat -> arms down (OMPL) -> final checks. Every failure
 is decided by the simulation and raised as :class:`Abort` (stages ``ik``, ``planning``,
@@ -20,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from waiter_cli.kinematics.phoebe import DOWN_RIGHT, mirror_right_to_left
+from waiter_cli.manipulation import grasps as G
 from waiter_cli.manipulation import kinematics as K
 from waiter_cli.manipulation.params import ManipulationParams
 from waiter_cli.manipulation.planner import PlanResult, densify, path_valid, plan
@@ -53,22 +55,7 @@ class Held:
     tray_in_base: np.ndarray  # perceived tray pose at the pick (base_footprint, on its table)
     approach: np.ndarray      # approach direction in base_footprint (the retreat is its opposite)
     table: str                # the table it was lifted from
-
-
-def tray_pose_from_handles(right, left, handle_local_x: float, handle_z: float) -> tuple[np.ndarray, float]:
-    """Tray frame (base coordinates) implied by the two handle reference points: centre
-    between them, z from their height, yaw from their direction (right->left = tray -x->+x
-    rotated; aligned tray: yaw 0 means the tray's long axis along base y)."""
-    right, left = np.asarray(right, float), np.asarray(left, float)
-    d = left - right
-    yaw = math.atan2(-d[0], d[1])  # 0 when the handles differ only in +y
-    c = 0.5 * (left + right)
-    T = np.eye(4)
-    # tray x axis points from its minus_x handle to its plus_x handle; which end is "left" is
-    # irrelevant for a symmetric tray: take tray x = base -y direction turned by yaw
-    T[:3, :3] = K.yaw_rot(yaw) @ np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
-    T[:3, 3] = (c[0], c[1], c[2] - handle_z)
-    return T, yaw
+    approach_left: np.ndarray | None = None  # the left arm's approach (None: the same as ``approach``)
 
 
 class PickPlace:
@@ -81,6 +68,7 @@ class PickPlace:
         self.ar, self.al = K.arm_model("right"), K.arm_model("left")
         self.ex = Executor(sim, params.record_every, self.log.monitor)
         self.ex.prepare_grippers(params.sequence.spinning_friction, params.sequence.couple_fingers)
+        self.ex_table = sim.scenario.tray.table if sim.scenario.tray else ""  # the table being worked at
         self.m: dict = self.log.metrics
         self.m.update({"plan_s": 0.0, "plan_length_rad": 0.0, "ik_s": 0.0, "exec_s": 0.0, "mirrored": 1})
         self.mirrored = True
@@ -111,9 +99,21 @@ class PickPlace:
         hi = np.concatenate([self.ar.upper, self.al.upper]) if not mirror else self.ar.upper
         start = q_r0 if mirror else np.concatenate([q_r0, q_l0])
         goal = q_r1 if mirror else np.concatenate([q_r1, q_l1])
-        checker = self.scene.checker("mirror" if mirror else "both")
+        # free-space motions keep ``tray_padding_m`` from the perceived tray (its pose is
+        # only as good as the perception, and the arms track their path with some error),
+        # as much of it as the start and the goal allow
+        padding = {}
+        for name, want in (("tray", pp.tray_padding_m), (self.ex_table, pp.table_padding_m)):
+            if want > 0 and name in self.scene.obstacles:
+                room = min(self.scene.distance_to(name, q_r0, q_l0), self.scene.distance_to(name, q_r1, q_l1))
+                padding[name] = max(0.0, min(want, room - self.scene.margin - 0.001))
+        mode = "mirror" if mirror else "both"
+        # the attempts with the padding, and if none finds a path one more without it
+        tries = [self.scene.checker(mode, padding=padding or None)] * pp.attempts
+        if any(v > 0 for v in padding.values()):
+            tries.append(self.scene.checker(mode))
         res = None
-        for _ in range(pp.attempts):
+        for k, checker in enumerate(tries):
             res = plan(start, goal, lo, hi, checker, pp.name, pp.time_limit, pp.resolution, pp.simplify)
             self.m["plan_s"] += res.plan_s + res.simplify_s
             if res.ok and path_valid(checker, res.path, pp.resolution)[0]:
@@ -121,15 +121,20 @@ class PickPlace:
             if res.ok:
                 res = PlanResult(False, planner=pp.name, reason="path failed the dense re-check")
         if not res.ok:
-            raise Abort("planning", f"{what}: {res.reason}")
+            why = res.reason
+            if why.startswith(("start", "goal")):
+                q0, q1 = (q_r0, q_l0) if why.startswith("start") else (q_r1, q_l1)
+                why += f" ({', '.join(self.scene.collisions(q0, q1)[:2])})"
+            raise Abort("planning", f"{what}: {why}")
         self.plans.append(res)
+        self.m["plans_unpadded"] = self.m.get("plans_unpadded", 0) + int(k >= pp.attempts)
         self.m["plan_length_rad"] += res.length
         path = densify(res.path, 0.05)
         if self.first_plan is None:
             self.first_plan = (res.path, "mirror" if mirror else "both")
         return self._both(path[:, :7], path[:, 7:]) if not mirror else self._both(path)
 
-    def _cartesian(self, q_r, q_l, delta_r, what: str) -> np.ndarray:
+    def _cartesian(self, q_r, q_l, delta_r, what: str, delta_l=None) -> np.ndarray:
         mp = self.p.motion
         delta_r = np.asarray(delta_r, float)
         cr = K.cartesian_path(self.ar, q_r, delta_r, mp.eef_step, mp.jump_threshold)
@@ -137,7 +142,7 @@ class PickPlace:
             raise Abort("cartesian_path", f"{what} (right arm): {cr.reason}, fraction {cr.fraction:.2f}")
         if self.mirrored:
             return self._both(cr.path)
-        delta_l = delta_r.copy()
+        delta_l = delta_r.copy() if delta_l is None else np.asarray(delta_l, float)
         cl = K.cartesian_path(self.al, q_l, delta_l, mp.eef_step, mp.jump_threshold)
         if not cl.ok:
             raise Abort("cartesian_path", f"{what} (left arm): {cl.reason}, fraction {cl.fraction:.2f}")
@@ -150,23 +155,6 @@ class PickPlace:
         return path14[-1, :7], path14[-1, 7:]
 
     # ----------------------------------------------------------------- sequence
-    def targets(self, handles_right, handles_left):
-        info = self.sim.tray_model
-        style = K.STYLE_FOR_HANDLE[info.handle_style]
-        h = np.asarray(info.handles.plus_x, float)
-        g = np.asarray(info.grasp.plus_x, float)
-        inward = abs(h[0]) - abs(g[0])
-        T_tray, yaw = tray_pose_from_handles(handles_right, handles_left, abs(h[0]), h[2])
-        self.m["perceived_yaw_deg"] = round(math.degrees(yaw), 3)
-        r, l = np.asarray(handles_right, float), np.asarray(handles_left, float)
-        d = (l - r)[:2] / max(1e-9, np.linalg.norm((l - r)[:2]))
-        g_r = r + inward * np.array([d[0], d[1], 0.0]) + np.array([0, 0, g[2] - h[2]])
-        g_l = l - inward * np.array([d[0], d[1], 0.0]) + np.array([0, 0, g[2] - h[2]])
-        use_yaw = yaw if self.p.follow_tray_yaw else 0.0
-        T_r, T_l = K.dual_grasp_targets(g_r, g_l, style, use_yaw)
-        approach = K.yaw_rot(use_yaw) @ np.array([1.0, 0.0, 0.0])
-        return T_tray, T_r, T_l, approach
-
     def summarise(self) -> None:
         """(Re)write the carry maxima and the simulated time at the end of the metrics."""
         mon = self.ex.mon
@@ -179,25 +167,41 @@ class PickPlace:
             self.m.pop(k, None)
             self.m[k] = v
 
-    def pick(self, handles_right, handles_left) -> Held:
+    def pick(self, handles_right, handles_left, q_seed=None) -> Held:
         """Everything up to holding the tray lifted; raises Abort."""
-        p, seq, tol = self.p, self.p.sequence, self.p.tolerances
-        T_tray, T_r, T_l, approach = self.targets(handles_right, handles_left)
-        self.scene.set_tray(self.sim.tray_model.urdf, self.scene.base_to_world(T_tray))
-        T_r_pre = K.offset_pose(T_r, -seq.approach_m * approach)
-        T_l_pre = K.offset_pose(T_l, -seq.approach_m * approach)
-        # --- IK candidates: right pre-grasp (random restarts), the mirror or the left arm's own
-        # IK, and approach + lift paths that are collision-free in the planning scene
+        seq, tol = self.p.sequence, self.p.tolerances
+        # --- grasp search: every grasp of the handle style's family, IK candidates (right
+        # pre-grasp from seeded restarts, the mirror or the left arm's own IK) whose approach,
+        # lift, place and retreat are feasible and collision-free; the best margin wins
         t0 = time.perf_counter()
+        T_tray0, yaw = G.tray_pose_from_handles(handles_right, handles_left, float(self.sim.tray_model.handles.plus_x[2]))
+        self.m["perceived_yaw_deg"] = round(math.degrees(yaw), 3)
+        if self.p.planning_scene == "table":
+            self.scene.remove_tray()
+        else:
+            self.scene.set_tray(self.sim.tray_model.urdf, self.scene.base_to_world(T_tray0))
         q_r0, q_l0 = self.sim.robot.arm_positions("right"), self.sim.robot.arm_positions("left")
-        valid, pe, re = K.mirror_valid(T_r_pre, T_l_pre, tol.mirror_pos_m, tol.mirror_rot_deg)
+        checker = G.SequenceChecker(self.scene, self.p, self.rng)
+        best, verdicts = G.search(checker, self.sim.tray_model, handles_right, handles_left, self.p.grasps.ik_tries,
+                                  self.p.stance.good_enough, seed=q_seed)
+        tg = best.targets
+        T_r_pre = K.offset_pose(tg.T_r, -seq.approach_m * tg.approach_r)
+        T_l_pre = K.offset_pose(tg.T_l, -seq.approach_m * tg.approach_l)
+        _, pe, re = K.mirror_valid(T_r_pre, T_l_pre, tol.mirror_pos_m, tol.mirror_rot_deg)
         self.m["mirror_err_mm"] = round(1000 * pe, 3)
         self.m["mirror_err_deg"] = round(re, 3)
-        self.mirrored = p.mirror == "strict" or valid
+        self.mirrored = best.mirrored
         self.m["mirrored"] = int(self.mirrored)
-        cand = self._candidate(T_r_pre, T_l_pre, approach)
+        self.m["grasp"] = tg.variant.name
+        self.m["grasps_feasible"] = sum(v.ok for v in verdicts)
+        self.m["grasp_score"] = round(best.score, 4) if best.ok else float("nan")
+        self.m.update({f"grasp_{k}": v for k, v in best.terms.items()})
         self.m["ik_s"] = round(time.perf_counter() - t0, 4)
-        ik, q_l, approach_path = cand
+        if not best.ok:
+            raise Abort(best.stage, best.reason)
+        T_tray, approach, approach_l = tg.T_tray, tg.approach_r, tg.approach_l
+        self.approach_l = approach_l
+        ik, q_l, approach_path = best.q_r, best.q_l, best.approach_path
         # --- plan to pre-grasp with the fingers as they physically are, execute
         self.scene.set_fingers(self.sim.robot.gripper_position("right"))
         path = self._plan(q_r0, q_l0, ik, q_l, "to pre-grasp")
@@ -233,78 +237,60 @@ class PickPlace:
         if lift_tilt > tol.tilt_deg:
             raise Abort("unequal_arms", f"tray tilted {lift_tilt:.1f} deg > {tol.tilt_deg:.1f} during the lift "
                         f"(mirror error {self.m['mirror_err_mm']:.0f} mm)")
-        return Held(q_r, q_l, T_tray, approach, self.sim.scenario.tray.table)
+        return Held(q_r, q_l, T_tray, approach, self.sim.scenario.tray.table, approach_l)
 
-    def place(self, scene, held: Held, table: str) -> None:
+    def place(self, scene, held: Held, table: str, surface_z: float | None = None) -> None:
         """Lower the held tray onto ``table`` (the robot in front of it), release, retreat,
-        arms down, final checks; raises Abort. The lowering is ``place_m`` plus the
-        difference of the two tables' surface heights (from the map)."""
+        arms down, final checks; raises Abort. The lowering is ``place_m`` minus the rise
+        of the target surface over the one the tray was lifted from: ``surface_z`` (the
+        target's height as the caller perceived it, base frame) against the perceived tray
+        bottom at the pick, or without it the two tables' heights in the map. With
+        ``place_until_contact`` the lowering is a guarded move: it stops as soon as the
+        table carries ``place_contact_frac`` of the tray's weight (the load the arms feel
+        drop), so the tray rests on the table before it is released."""
         seq, tol, world = self.p.sequence, self.p.tolerances, self.sim.world
         self.scene = scene
         if table not in scene.obstacles:
             scene.add_obstacle(table)
         self.ex.use_table(table)
-        dz = world.surface_height(table) - world.surface_height(held.table)  # 0.0 on the same table
+        self.ex_table = table
+        if surface_z is None:
+            dz = world.surface_height(table) - world.surface_height(held.table)  # 0.0 on the same table
+        else:
+            dz = float(surface_z) - float(held.tray_in_base[2, 3])
         q_r, q_l = held.q_right, held.q_left
-        path = self._cartesian(q_r, q_l, (0.0, 0.0, -(seq.place_m - dz)), "place")
+        extra = seq.place_overtravel_m if seq.place_until_contact else 0.0
+        path = self._cartesian(q_r, q_l, (0.0, 0.0, -(seq.place_m + extra - dz)), "place")
         probe = PeakProbe(self.ex)
-        q_r, q_l = self._exec(path, "place", True, probe)
+        guard = None
+        if seq.place_until_contact:
+            load = seq.place_contact_frac * float(self.sim.tray_model.mass) * 9.81
+            guard = lambda: self.ex.tray_table_force() >= load  # noqa: E731
+        t0 = time.perf_counter()
+        q = self.ex.follow(self._traj(path, True), "place", probe=probe, until=guard)
+        self.m["exec_s"] += time.perf_counter() - t0
+        self.m["place_lowered_mm"] = round(1000 * float(self.ar.fk(q_r)[2, 3] - self.ar.fk(q[:7])[2, 3]), 2)
+        q_r, q_l = q[:7], q[7:]
         self.m["place_table_force_n"] = round(probe.max_table, 3)
         if probe.max_table > tol.place_force_n:
             raise Abort("place_collision", f"gripper pressed on the table with {probe.max_table:.0f} N during the place")
         place_tilt = self.ex.mon.stage_max(("place",))
         if place_tilt > tol.tilt_deg:
             raise Abort("unequal_arms", f"tray tilted {place_tilt:.1f} deg during the place")
+        # scoring only: how high above its surface the tray was let go
+        self.m["release_height_mm"] = round(1000 * (self.sim.tray_pose()[2, 3] - world.surface_height(table)), 2)
         self.ex.grippers(False, seq.gripper_force, seq.open_s, "release")
         # --- retreat, arms down
-        path = self._cartesian(q_r, q_l, -seq.retreat_m * held.approach, "retreat")
+        app_l = held.approach if held.approach_left is None else held.approach_left
+        path = self._cartesian(q_r, q_l, -seq.retreat_m * held.approach, "retreat", -seq.retreat_m * app_l)
         q_r, q_l = self._exec(path, "retreat", True)
         T_placed = held.tray_in_base.copy()
         T_placed[2, 3] += dz
-        self.scene.set_tray(self.sim.tray_model.urdf, self.scene.base_to_world(T_placed))
+        if self.p.planning_scene != "table":
+            self.scene.set_tray(self.sim.tray_model.urdf, self.scene.base_to_world(T_placed))
         path = self._plan(q_r, q_l, DOWN_RIGHT, mirror_right_to_left(DOWN_RIGHT), "arms down")
         self._exec(path, "down", False)
         self._final_checks(world.surface_height(table))
-
-    def _candidate(self, T_r_pre, T_l_pre, approach, tries: int = 6):
-        """First IK candidate whose pre-grasp, approach and lift are collision-free in the
-        planning scene (the tray ignored for the lift). Raises the furthest failure."""
-        seq, sc = self.p.sequence, self.scene
-        down_l = mirror_right_to_left(DOWN_RIGHT)
-        failures = [(0, Abort("ik", "no IK solution for the right pre-grasp pose"))]  # (how far it got, why)
-        seed = None
-        for k in range(tries):
-            res = self.ar.ik(T_r_pre, seed, self.rng, restarts=self.p.ik_restarts)
-            seed = None
-            if res is None or not res.ok:
-                continue
-            q_r = res.q
-            if not sc.valid(q_r, down_l):
-                failures.append((1, Abort("ik", "no collision-free IK solution for the right pre-grasp pose")))
-                continue
-            q_l = K.mirror_joints(q_r)
-            if not self.mirrored:
-                rl = self.al.ik(T_l_pre, q_l, self.rng, restarts=self.p.ik_restarts)
-                if not rl.ok:
-                    failures.append((2, Abort("ik", "no IK solution for the left pre-grasp pose (mirror invalid)")))
-                    continue
-                q_l = rl.q
-            if not sc.valid(q_r, q_l):
-                failures.append((3, Abort("ik", "pre-grasp configuration of the two arms in collision")))
-                continue
-            try:
-                ap = self._cartesian(q_r, q_l, seq.approach_m * approach, "approach")
-                lift = self._cartesian(ap[-1, :7], ap[-1, 7:], (0.0, 0.0, seq.lift_m), "lift")
-            except Abort as f:
-                failures.append((4, f))
-                continue
-            ok_a, _ = path_valid(sc.checker("both"), ap, 0.02)
-            ok_l, _ = path_valid(sc.checker("both", ignore=("tray",)), lift, 0.02)
-            if ok_a and ok_l:
-                return q_r, q_l, ap
-            failures.append((5, Abort("cartesian_path",
-                                      f"{'approach' if not ok_a else 'lift'} path collides in the planning scene")))
-        raise max(failures, key=lambda df: df[0])[1]  # the first of the candidates that got furthest
 
     def _final_checks(self, table_z: float) -> None:
         tol = self.p.tolerances

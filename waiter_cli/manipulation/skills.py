@@ -1,8 +1,12 @@
-"""The manipulation skills: ``pick`` (up to holding the tray lifted) and ``place`` (set it
-down on a table, arms down), each returning its result or ``waiter_cli.skills.Failure``.
+"""The manipulation skills: ``align`` (stance from the perceived handles, drive there, re-look),
+``pick`` (up to holding the tray lifted) and ``place`` (set it down on a table, arms down),
+each returning its result or ``waiter_cli.skills.Failure``.
 
     log = ArmLog()
-    held = pick(sim, scene, params, rng, est.right, est.left, log)
+    scene.set_base_pose(*belief)
+    aligned = align(sim, scene, params, rng, est.right, est.left, belief, look, log)
+    scene.set_base_pose(*aligned.base_belief)
+    held = pick(sim, scene, params, rng, aligned.right, aligned.left, log)
     done = place(sim, scene, held) if not failed(held) else held
 
 ``place`` does not assume it runs right after ``pick``: the robot may have driven with the
@@ -13,6 +17,8 @@ tray's tilt samples of both skills, also when one fails (a campaign row needs th
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +26,97 @@ import numpy as np
 from waiter_cli.manipulation.params import ManipulationParams
 from waiter_cli.manipulation.pick import Abort, ArmLog, Held, PickPlace
 from waiter_cli.skills import Failure
+
+
+@dataclass
+class Aligned:
+    """The robot standing at its stance: the re-perceived handles and what it believes."""
+
+    right: np.ndarray          # re-perceived handle points after aligning (base frame)
+    left: np.ndarray
+    base_belief: tuple[float, float, float]  # (x, y, yaw) the robot believes (start belief + odometry)
+    log: ArmLog                # stance_dx_mm, stance_dy_mm, stance_dyaw_deg, align_s, align_residual_* ...
+    q_seed: np.ndarray | None = None  # the stance search's right-arm pre-grasp solution (seeds the pick's IK)
+
+
+def _residual(tray_model, right, left, distance: float, lateral: float) -> tuple[float, float, float]:
+    from waiter_cli.manipulation.stance import tray_in_base
+
+    tx, ty, tyaw = tray_in_base(tray_model, right, left)
+    return tx - distance, ty - lateral, tyaw
+
+
+def align(sim, scene, params: ManipulationParams, rng: np.random.Generator, handles_right, handles_left,
+          base_belief: tuple[float, float, float], look: Callable[[], tuple[np.ndarray, np.ndarray] | Failure],
+          log: ArmLog | None = None) -> Aligned | Failure:
+    """Search the stance from the perceived handles (``manipulation.stance``; no stance ->
+    ``Failure("reach", ...)`` before any motion), drive there slowly on the wheels
+    (turn-drive-turn on odometry, the swept base poses collision-checked in ``scene``,
+    which is set to ``base_belief``), re-look with ``look()``, and correct once more
+    (``drive.corrections``) if the re-looked stance error exceeds ``drive.residual_m`` /
+    ``residual_deg``. A failed drive or re-look is ``Failure("align", ...)``. With
+    ``params.align`` false nothing moves and the handles are returned as given."""
+    from waiter_cli.manipulation import stance as S
+    from waiter_cli.sim.base_motion import BaseDriver, sample_poses, turn_drive_turn
+    from waiter_cli.sim.odometry import WheelOdometry
+    from waiter_cli.sim.robot import WHEEL_RADIUS, WHEEL_SEPARATION
+
+    log = log if log is not None else ArmLog()
+    m, dp = log.metrics, params.drive
+    right, left = np.asarray(handles_right, float), np.asarray(handles_left, float)
+    m.update({"stance_dx_mm": 0.0, "stance_dy_mm": 0.0, "stance_dyaw_deg": 0.0, "align_s": 0.0,
+              "align_drives": 0})
+    if not params.align:
+        return Aligned(right, left, tuple(base_belief), log)
+    st = S.search(scene, params, rng, sim.tray_model, right, left, base_belief)
+    if isinstance(st, Failure):
+        return st
+    m.update({"stance_dx_mm": round(1000 * st.dx, 2), "stance_dy_mm": round(1000 * st.dy, 2),
+              "stance_dyaw_deg": round(math.degrees(st.dyaw), 3), "stance_distance_m": st.distance,
+              "stance_lateral_m": st.lateral, "stance_score": round(st.score, 4), "stance_grasp": st.check.targets.variant.name,
+              "stance_candidates": st.evaluated, "stance_robust": st.robust,
+              "stance_fragile": st.fragile})
+    noise = sim.scenario.sensors.odometry
+    if hasattr(WheelOdometry, "from_noise"):
+        odom = WheelOdometry.from_noise(noise, rng, start=base_belief, wheel_angles=sim.robot.wheel_angles())
+    else:
+        odom = WheelOdometry(WHEEL_RADIUS, WHEEL_SEPARATION, noise.slip_sigma, rng, start=base_belief,
+                             wheel_angles=sim.robot.wheel_angles())
+    driver = BaseDriver(sim, odom, dp)
+    goal = S.compose(base_belief, st.dx, st.dy, st.dyaw)
+    res = (st.dx, st.dy, st.dyaw)
+    for k in range(1 + dp.corrections):
+        if math.hypot(res[0], res[1]) < dp.min_move_m and abs(math.degrees(res[2])) < dp.min_turn_deg:
+            break
+        segs, hits = None, []
+        for back in dp.backoff_m:  # the first collision-free motion: turns at the goal, or further back
+            cand = turn_drive_turn(odom.pose, goal, dp.min_move_m, back)
+            hits = sorted({h for pose in sample_poses(odom.pose, cand, dp.path_step_m)
+                           for h in scene.base_collisions(*pose, clearance=min(params.stance.base_clearance_m, 0.01))})
+            if not hits:
+                segs = cand
+                break
+        if segs is None:
+            return Failure("align", f"every motion to the stance would bring the base against {', '.join(hits)}")
+        why = driver.run(segs)
+        m["align_drives"] = k + 1
+        m["align_s"] = round(driver.time, 3)
+        if why:
+            return Failure("align", why)
+        seen = look()
+        if isinstance(seen, Failure):
+            return Failure("align", f"re-look after driving: {seen.reason}")
+        right, left = (np.asarray(v, float) for v in seen)
+        res = _residual(sim.tray_model, right, left, st.distance, st.lateral)
+        m.update({"align_residual_x_mm": round(1000 * res[0], 2), "align_residual_y_mm": round(1000 * res[1], 2),
+                  "align_residual_yaw_deg": round(math.degrees(res[2]), 3)})
+        if math.hypot(res[0], res[1]) <= dp.residual_m and abs(math.degrees(res[2])) <= dp.residual_deg:
+            break
+        # the correction: the same stance relative to the re-perceived tray
+        dx, dy, dyaw = S.stance_for(S.tray_in_base(sim.tray_model, right, left), st.distance, st.lateral)
+        res = (dx, dy, dyaw)
+        goal = S.compose(odom.pose, dx, dy, dyaw)
+    return Aligned(right, left, odom.pose, log, st.check.q_r)
 
 
 @dataclass
@@ -40,12 +137,13 @@ class Placed:
 
 
 def pick(sim, scene, params: ManipulationParams, rng: np.random.Generator, handles_right, handles_left,
-         log: ArmLog | None = None) -> Picked | Failure:
+         log: ArmLog | None = None, q_seed=None) -> Picked | Failure:
     """Grasp the tray at the perceived handle points (base_footprint) and lift it: grasp
-    targets, IK candidates, plan to pre-grasp, approach, close, grasp check, lift, hold."""
+    targets, IK candidates (first the one continuing ``q_seed``, e.g. ``Aligned.q_seed``),
+    plan to pre-grasp, approach, close, grasp check, lift, hold."""
     run = PickPlace(sim, scene, params, rng, log)
     try:
-        held = run.pick(handles_right, handles_left)
+        held = run.pick(handles_right, handles_left, q_seed)
     except Abort as a:
         return Failure(a.stage, a.reason)
     finally:
@@ -53,15 +151,17 @@ def pick(sim, scene, params: ManipulationParams, rng: np.random.Generator, handl
     return Picked(held, run.log, run)
 
 
-def place(sim, scene, picked: Picked, table: str | None = None) -> Placed | Failure:
-    """Lower the held tray onto ``table`` (default: the table it came from), release,
-    retreat, arms down, and check that it rests level on the table."""
+def place(sim, scene, picked: Picked, table: str | None = None, surface_z: float | None = None) -> Placed | Failure:
+    """Lower the held tray onto ``table`` (default: the table it came from) until it rests
+    there, release, retreat, arms down, and check that it rests level on the table.
+    ``surface_z``: the table's surface height as the caller perceived it (base frame, m);
+    default: the map's height."""
     run = picked.run
     if run.sim is not sim:
         raise ValueError("place: the tray was picked in another simulation")
     table = table or picked.held.table
     try:
-        run.place(scene, picked.held, table)
+        run.place(scene, picked.held, table, surface_z)
     except Abort as a:
         return Failure(a.stage, a.reason)
     finally:
@@ -69,4 +169,4 @@ def place(sim, scene, picked: Picked, table: str | None = None) -> Placed | Fail
     return Placed(table, run.log)
 
 
-__all__ = ["ArmLog", "Picked", "Placed", "pick", "place"]
+__all__ = ["Aligned", "ArmLog", "Picked", "Placed", "align", "pick", "place"]

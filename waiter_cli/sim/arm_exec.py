@@ -109,15 +109,21 @@ class Executor:
     def wait(self, seconds: float, stage: str, probe=None) -> None:
         self.step(stage, int(round(seconds / self.dt)), probe)
 
-    def follow(self, traj, stage: str, settle_s: float = 0.25, probe=None) -> None:
-        """Both arms along ``traj`` (14 columns: right then left) in lockstep."""
+    def follow(self, traj, stage: str, settle_s: float = 0.25, probe=None, until=None) -> np.ndarray:
+        """Both arms along ``traj`` (14 columns: right then left) in lockstep; returns the
+        last commanded joints. ``until()`` (checked every step) ends the motion early: the
+        arms are then held where they were commanded last (a guarded move)."""
         n = int(math.ceil(traj.duration / self.dt))
+        q = traj.sample(0.0)
         for i in range(1, n + 1):
             q = traj.sample(i * self.dt)
             self.robot.set_arm_positions("right", q[:7])
             self.robot.set_arm_positions("left", q[7:])
             self.step(stage, 1, probe)
+            if until is not None and until():
+                break
         self.wait(settle_s, stage, probe)
+        return np.asarray(q, float)
 
     # ------------------------------------------------------------------ grippers
     def grippers(self, close: bool, force: float, seconds: float, stage: str) -> None:

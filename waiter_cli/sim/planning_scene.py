@@ -127,8 +127,10 @@ class PlanningScene:
                     if not any(self.link_name[k].startswith(("right_arm_wrist", "left_arm_wrist", "right_arm_gripper", "left_arm_gripper", "right_arm_elbow", "left_arm_elbow")) for k in pr)}
         return allowed
 
-    def collisions(self, q_right, q_left, ignore=()) -> list[str]:
-        """Names of colliding pairs at this configuration ([] = valid)."""
+    def collisions(self, q_right, q_left, ignore=(), padding: dict | None = None) -> list[str]:
+        """Names of colliding pairs at this configuration ([] = valid). ``padding``: extra
+        distance (m) to keep from the named obstacles on top of ``margin`` (e.g. the
+        perceived tray padded by its pose uncertainty for free-space motions)."""
         self.set_arms(q_right, q_left)
         p.performCollisionDetection(physicsClientId=self.client)
         hits = []
@@ -139,17 +141,58 @@ class PlanningScene:
         for name, body in self.obstacles.items():
             if name in ignore:
                 continue
-            for cp in p.getContactPoints(self.robot, body, physicsClientId=self.client):
-                if cp[8] < self.margin:
+            pad = (padding or {}).get(name, 0.0)
+            cps = p.getClosestPoints(self.robot, body, self.margin + pad, physicsClientId=self.client) if pad > 0 \
+                else p.getContactPoints(self.robot, body, physicsClientId=self.client)
+            for cp in cps:
+                if cp[8] < self.margin + pad:
                     hits.append(f"{self.link_name.get(cp[3], cp[3])}-{name}")
         return hits
 
-    def valid(self, q_right, q_left, ignore=()) -> bool:
-        return not self.collisions(q_right, q_left, ignore)
+    def clearance(self, q_right, q_left, ignore=(), max_d: float = 0.1) -> float:
+        """Smallest distance (m, up to ``max_d``) from the arms to the obstacles not in ``ignore``."""
+        self.set_arms(q_right, q_left)
+        arm_links = set(self.arm_idx["right"] + self.arm_idx["left"]) | {
+            self.joint_index[f] for pair in FINGERS.values() for f in pair}
+        best = max_d
+        for name, body in self.obstacles.items():
+            if name in ignore:
+                continue
+            for cp in p.getClosestPoints(self.robot, body, max_d, physicsClientId=self.client):
+                if cp[3] in arm_links:
+                    best = min(best, cp[8])
+        return float(best)
 
-    def checker(self, mode: str, ignore=()):
+    def base_collisions(self, x: float, y: float, yaw: float, clearance: float = 0.02) -> list[str]:
+        """World objects (any static body of the map, not only the obstacles) closer than
+        ``clearance`` to the robot standing at (x, y, yaw) with its arms down; the scene's
+        base pose is restored afterwards."""
+        T = self.T_world_base.copy()
+        self.set_base_pose(x, y, yaw)
+        self.set_arms(DOWN_RIGHT, mirror_right_to_left(DOWN_RIGHT))
+        hits = set()
+        for name, body in self.bodies.items():
+            if name == "floor":
+                continue
+            if p.getClosestPoints(self.robot, body, clearance, physicsClientId=self.client):
+                hits.add(name)
+        self.set_base_pose(float(T[0, 3]), float(T[1, 3]), math.atan2(T[1, 0], T[0, 0]))
+        return sorted(hits)
+
+    def valid(self, q_right, q_left, ignore=(), padding: dict | None = None) -> bool:
+        return not self.collisions(q_right, q_left, ignore, padding)
+
+    def checker(self, mode: str, ignore=(), padding: dict | None = None):
         """``is_valid(q)`` for the planner: mode 'mirror' (q = 7 right joints, the left arm
-        mirrored) or 'both' (q = 14: right then left)."""
+        mirrored) or 'both' (q = 14: right then left); ``padding`` as in ``collisions``."""
         if mode == "mirror":
-            return lambda q: self.valid(q, mirror_right_to_left(q), ignore)
-        return lambda q: self.valid(q[:7], q[7:], ignore)
+            return lambda q: self.valid(q, mirror_right_to_left(q), ignore, padding)
+        return lambda q: self.valid(q[:7], q[7:], ignore, padding)
+
+    def distance_to(self, name: str, q_right, q_left, max_d: float = 0.05) -> float:
+        """Smallest distance (m, up to ``max_d``) from any robot link to the obstacle ``name``."""
+        if name not in self.obstacles:
+            return max_d
+        self.set_arms(q_right, q_left)
+        cps = p.getClosestPoints(self.robot, self.obstacles[name], max_d, physicsClientId=self.client)
+        return float(min([cp[8] for cp in cps], default=max_d))

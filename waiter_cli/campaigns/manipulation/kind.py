@@ -7,16 +7,22 @@ range contains i (Tray1: 0..29, Tray2: 30..59 by default) and its row names it i
 
 Task description: build the configuration's world, then the skills ``perceive``
 (LookAtTheTray: pan 0, tilt -0.7, k depth frames, ``locate_handles``) -> ``pick`` with the
-DETECTED handle points (never ground truth) -> ``place`` on the same table. The planning
-scene has the robot at the base pose it believes (the nominal start: no localisation here).
+DETECTED handle points (never ground truth) -> ``align`` (default profile: a stance searched
+from the perceived handles, driven to on the wheels with odometry, the handles looked at
+again; no stance = failure stage ``reach``) -> ``pick`` -> ``place`` on the same table. The
+planning scene has the robot at the base pose it believes (the nominal start plus the
+odometry of the alignment: no localisation here). For scoring only: the true residual of
+the aligned base relative to the tray (``true_residual_*``), the re-looked handles' error
+(``relook_*_handle_err_mm``) and the believed base pose's error (``belief_err_*``: the
+planning scene's table is off by it).
 
 Randomizations (per trial seed): the robot's start and the tray's placement jitter
 (stream ``placement``), the depth noise (``camera``), the RANSAC draws (``ransac``), the IK
-restarts (``ik``) and OMPL (``planner``: seeded once per process, each trial runs in a
+restarts (``ik``), the stance search and the odometry noise (``align``) and OMPL (``planner``: seeded once per process, each trial runs in a
 fresh one, so the same seed gives the same row).
 
 Success conditions: no skill returns a Failure; the first one is the row's failure stage
-and reason (perception, ik, planning, cartesian_path, handle_collision, grasp,
+and reason (perception, reach, align, ik, planning, cartesian_path, handle_collision, grasp,
 unequal_arms, dropped, place_collision): the tray rises at least ``lift_m - drop_m``, tilts
 at most ``tilt_deg`` while carried, and ends released, resting on the table (within
 ``on_table_m``) and level (within ``level_deg``).
@@ -53,17 +59,22 @@ class Manipulation(CampaignKind):
 
         seeded = seed_ompl(ctx.stream_seed("planner"))
         p: ManipulationCampaignParams = ctx.params
-        conf, _ = configuration_for(p.configurations, ctx.trial)
+        conf, index = configuration_for(p.configurations, ctx.trial)
         scen, world = ctx.resolved.scenario_for(conf.scenario)
+        sampled: dict[str, Any] = {}
+        if p.workspace is not None:  # the workspace study: this trial's placement, table height and start
+            from waiter_cli.campaigns.manipulation.workspace import sample_setup
+
+            scen, world, sampled = sample_setup(p.workspace, scen, world, index, ctx.rng("workspace"))
         t0 = time.perf_counter()
         out = self._trial(ctx, p, conf, scen, world)
         out.metrics["ompl_seeded"] = int(seeded)
         out.metrics["trial_wall_s"] = round(time.perf_counter() - t0, 3)
-        out.metrics = {"configuration": conf.name, **out.metrics}
+        out.metrics = {"configuration": conf.name, **sampled, **out.metrics}
         return out
 
     def _trial(self, ctx, p, conf, scen, world) -> TrialResult:
-        from waiter_cli.manipulation.skills import ArmLog, pick, place
+        from waiter_cli.manipulation.skills import ArmLog, align, pick, place
         from waiter_cli.perception.params import PerceptionParams
         from waiter_cli.perception.skill import perceive
         from waiter_cli.sim.client import open_client
@@ -93,7 +104,24 @@ class Manipulation(CampaignKind):
             scene = PlanningScene(world)
             try:
                 scene.set_base_pose(st.x, st.y, st.yaw)  # where the robot believes it is: no localisation here
-                res = pick(sim, scene, p, ctx.rng("ik"), est.right, est.left, log)
+                look = lambda: _relook(ctx, sim, scen, pipe, p)  # noqa: E731
+                t1 = time.perf_counter()
+                res = align(sim, scene, p, ctx.rng("align"), est.right, est.left, (st.x, st.y, st.yaw), look, log)
+                m["align_wall_s"] = round(time.perf_counter() - t1, 4)
+                if not failed(res):
+                    if p.align:
+                        m.update(_true_residual(sim, res.log.metrics))
+                        now = sim.handles_in_base()  # scoring only: the re-looked handles against the truth
+                        tb = sim.robot.base_pose()  # and what the robot believes of its base against the truth
+                        m["belief_err_x_mm"] = round(1000 * (res.base_belief[0] - tb[0]), 2)
+                        m["belief_err_y_mm"] = round(1000 * (res.base_belief[1] - tb[1]), 2)
+                        m["belief_err_yaw_deg"] = round(float(np.degrees(np.arctan2(
+                            np.sin(res.base_belief[2] - tb[2]), np.cos(res.base_belief[2] - tb[2])))), 3)
+                        for side in ("left", "right"):
+                            m[f"relook_{side}_handle_err_mm"] = round(
+                                1000 * float(np.linalg.norm(getattr(res, side) - now[side])), 3)
+                    scene.set_base_pose(*res.base_belief)
+                    res = pick(sim, scene, p, ctx.rng("ik"), res.right, res.left, log, res.q_seed)
                 if not failed(res):
                     res = place(sim, scene, res)
             finally:
@@ -134,6 +162,30 @@ class Manipulation(CampaignKind):
         from waiter_cli.campaigns.manipulation.report import manipulation_summary
 
         return manipulation_summary(rows)
+
+
+def _relook(ctx, sim, scen, pipe, p):
+    """The re-look of ``align``: perceive again, (right, left) handle points or the Failure."""
+    from waiter_cli.perception.skill import perceive
+    from waiter_cli.skills import failed
+
+    sensed = perceive(ctx, sim, scen.sensors.camera, pipe, p.ptu.pan, p.ptu.tilt, p.ptu_settle_s)
+    return sensed if failed(sensed) else (sensed.estimate.right, sensed.estimate.left)
+
+
+def _true_residual(sim, metrics) -> dict:
+    """For scoring only: the aligned base's true pose relative to the tray, minus the stance
+    it aimed at (tray centre at (distance, lateral), square to the base)."""
+    import math
+
+    T = np.linalg.inv(sim.base_matrix()) @ sim.tray_pose()
+    yaw = math.atan2(T[1, 0], T[0, 0]) - math.pi / 2  # tray x axis along base -y when square
+    yaw = math.atan2(math.sin(yaw), math.cos(yaw))
+    if abs(yaw) > math.pi / 2:  # a symmetric tray: either end may be the left one
+        yaw = math.atan2(math.sin(yaw + math.pi), math.cos(yaw + math.pi))
+    d, lat = metrics.get("stance_distance_m", 0.0), metrics.get("stance_lateral_m", 0.0)
+    return {"true_residual_x_mm": round(1000 * (T[0, 3] - d), 2), "true_residual_y_mm": round(1000 * (T[1, 3] - lat), 2),
+            "true_residual_yaw_deg": round(math.degrees(yaw), 3)}
 
 
 KIND = Manipulation()

@@ -8,6 +8,7 @@ from typing import Any
 from pydantic import Field
 
 from waiter_cli.campaigns.configurations import Configuration
+from waiter_cli.campaigns.manipulation.workspace import WorkspaceSampling
 from waiter_cli.campaigns.perception.params import LookAt, handle_style
 from waiter_cli.config.loader import deep_merge
 from waiter_cli.manipulation.params import PROFILES, ManipulationParams, profile_dict
@@ -26,6 +27,8 @@ class ManipulationCampaignParams(ManipulationParams):
     perception_overrides: dict[str, Any] = Field(default_factory=dict)
     ptu: LookAt = LookAt()
     ptu_settle_s: float = 0.6
+    workspace: WorkspaceSampling | None = Field(None, description=(
+        "the workspace study: per trial a tray placement, table height and robot start (see workspace.py)"))
 
 
 def make_params(profile: str, overrides: dict[str, Any], load) -> ManipulationCampaignParams:

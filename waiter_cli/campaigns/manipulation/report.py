@@ -7,7 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
+from waiter_cli.campaigns.manipulation.workspace_report import is_workspace, workspace_blocks, workspace_plot
 from waiter_cli.report.figures import pyplot, save_figure
+from waiter_cli.report.stats import rate_text
 from waiter_cli.report.table import Block, Heading, Table, cell_text, num
 
 THESIS = {"Tray1": (30, 24), "Tray2": (30, 17)}
@@ -41,15 +43,15 @@ def table6(rows: list[dict], resolved: dict) -> Table:
     for conf, rs in _by_config(rows).items():
         n, npass = len(rs), sum(r["status"] == "pass" for r in rs)
         th = THESIS.get(conf)
-        head = [conf, n, npass, n - npass, f"{th[1]}/{th[0]}" if th else None]
+        head = [conf, n, npass, n - npass, rate_text(npass, n), rate_text(th[1], th[0]) if th else None]
         fails = Counter((r.get("failure_stage") or r["status"], _generic(r.get("failure_reason", "")))
                         for r in rs if r["status"] != "pass")
         if not fails:
             body.append(head + [None, 0])
         for i, ((stage, reason), c) in enumerate(fails.most_common()):
             body.append((head if i == 0 else [""] * len(head)) + [f"{stage}: {reason}", c])
-    return Table(["configuration", "tests", "pass", "fail", "thesis pass", "failure stage: reason", "count"], body,
-                 align=["l", "r", "r", "r", "r", "l", "r"])
+    return Table(["configuration", "tests", "pass", "fail", "pass (Wilson 95 %)", "thesis pass (Wilson 95 %)",
+                  "failure stage: reason", "count"], body, align=["l", "r", "r", "r", "r", "r", "l", "r"])
 
 
 def _generic(reason: str) -> str:
@@ -90,9 +92,29 @@ def manipulation_tables(rows: list[dict], resolved: dict) -> list[Block]:
             Table(["configuration", "max tilt (pass) deg: median / max", "lift height mm (median)", "plan s (median)",
                    "path length rad (median)", "trial wall s (median / max)"], stats,
                   align=["l"] + ["r"] * 5, digits=[None, None, 3, 3, 3, None]),
+            *alignment_blocks(rows), *(workspace_blocks(rows) if is_workspace(rows) else []),
             Heading("Trials", 2),
             Table(["trial", "configuration", "status", "failure stage", "failure reason", "max tilt deg", "lift mm",
                    "plan s", "path rad"], trials, "Every trial:", digits=[None] * 5 + [2, 1, 3, 2], fold=True)]
+
+
+def alignment_blocks(rows: list[dict]) -> list[Block]:
+    """How far the base moved to its stance and how well it got there (trials that aligned)."""
+    moved = [r for r in rows if _num(r, "align_s") > 0]
+    if not moved:
+        return []
+    body = []
+    for conf, rs in _by_config(moved).items():
+        body.append([conf, len(rs)] + [_median_max([abs(_num(r, k)) for r in rs]) for k in (
+            "stance_dx_mm", "stance_dy_mm", "stance_dyaw_deg", "align_s", "true_residual_x_mm", "true_residual_y_mm",
+            "true_residual_yaw_deg")])
+    return [Heading("Alignment to the stance", 2),
+            Table(["configuration", "aligned", "|dx| mm", "|dy| mm", "|dyaw| deg", "align s (simulated)",
+                   "residual |x| mm", "residual |y| mm", "residual |yaw| deg"], body,
+                  "Stance found from the perceived handles and driven to on the wheels (median / max):",
+                  align=["l"] + ["r"] * 8,
+                  notes=["residual: the base's true pose relative to the tray after aligning, minus the stance it "
+                         "aimed at (ground truth, for scoring only)"])]
 
 
 def manipulation_summary(rows: list[dict]) -> dict:
@@ -142,4 +164,6 @@ def manipulation_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> 
     if stages:
         ax.legend()
     paths.append(save_figure(fig, out_dir / "failures.png"))
+    if is_workspace(rows):
+        paths.append(workspace_plot(rows, out_dir))
     return paths

@@ -1,0 +1,117 @@
+"""Stance search and alignment on the real simulator: deterministic for a seed, an
+unreachable tray is a ``reach`` failure before any motion, and a tray 4 cm off and turned
+8 deg is picked after the robot aligns itself (the whole campaign trial); the thesis's
+table-only planning scene holds no tray."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from test_manip_sim import _scene  # noqa: E402  (tests/ is on sys.path)
+
+from waiter_cli.manipulation import stance as S
+from waiter_cli.manipulation.params import ManipulationParams
+from waiter_cli.sim.client import open_client
+from waiter_cli.sim.planning_scene import PlanningScene
+from waiter_cli.sim.world import build_world
+from waiter_cli.skills import Failure
+
+
+def test_stance_search_is_deterministic_for_a_seed_and_moves_closer():
+    scen, world = _scene()
+    st = scen.robot.start
+    with open_client() as client:
+        sim = build_world(client, scen, world, None)
+        h = sim.handles_in_base()
+        out = []
+        for _ in range(2):
+            ps = PlanningScene(world, (st.x, st.y, st.yaw))
+            try:
+                out.append(S.search(ps, ManipulationParams(), np.random.default_rng(3), sim.tray_model,
+                                    h["right"], h["left"], (st.x, st.y, st.yaw)))
+            finally:
+                ps.close()
+    a, b = out
+    assert not isinstance(a, Failure), a
+    assert (a.dx, a.dy, a.dyaw, a.distance, a.score) == (b.dx, b.dy, b.dyaw, b.distance, b.score)
+    # tray1 at the thesis's 0.57 m: its lift is out of reach there, the stance is closer
+    assert a.distance < 0.56 and a.dx > 0.0 and a.score > 0
+
+
+def test_unreachable_tray_is_a_reach_failure_before_any_motion():
+    from waiter_cli.manipulation.skills import ArmLog, align
+
+    scen, world = _scene()
+    st = scen.robot.start
+    with open_client() as client:
+        sim = build_world(client, scen, world, None)
+        h = sim.handles_in_base()
+        up = np.array([0.0, 0.0, 0.35])  # the handles as seen on a table 0.35 m higher
+        q0 = sim.robot.arm_positions("right"), sim.robot.arm_positions("left")
+        b0 = sim.robot.base_pose()
+        ps = PlanningScene(world, (st.x, st.y, st.yaw))
+        looks = []
+        try:
+            out = align(sim, ps, ManipulationParams(), np.random.default_rng(0), h["right"] + up, h["left"] + up,
+                        (st.x, st.y, st.yaw), lambda: looks.append(1), ArmLog())
+        finally:
+            ps.close()
+        assert isinstance(out, Failure) and out.stage == "reach", out
+        assert "out of reach" in out.reason and "1.04 m height" in out.reason, out.reason
+        assert not looks
+        assert np.allclose(sim.robot.arm_positions("right"), q0[0]) and np.allclose(sim.robot.arm_positions("left"), q0[1])
+        assert np.allclose(sim.robot.base_pose(), b0)
+
+
+def test_tray_4cm_off_and_turned_8deg_is_picked_after_alignment(tmp_path):
+    from waiter_cli.campaigns.loading import load_campaign
+    from waiter_cli.runner.worker import quiet_fds, run_one
+
+    f = tmp_path / "m.yaml"
+    f.write_text(f"""\
+name: mshift
+kind: manipulation
+scenario: cafe_manipulation
+trials: 1
+seed: 5
+params:
+  configurations:
+    - name: Tray1
+      scenario:
+        extends: cafe_manipulation
+        sensors: {{camera: {{width: 320, height: 240}}}}
+        robot: {{start_jitter: {{xy: 0.0, yaw_deg: 0.0}}}}
+        tray: {{pose: {{x: 2.04, y: 5.95, yaw: {math.radians(8.0)}}}, jitter: {{xy: 0.0, yaw_deg: 0.0}}}}
+      trials: 1
+""")
+    with quiet_fds():
+        row, _ = run_one(load_campaign(str(f)), 0)
+    assert row["status"] == "pass", (row["failure_stage"], row["failure_reason"])
+    assert abs(row["stance_dyaw_deg"] - 8.0) < 2.0 and row["stance_dy_mm"] < -20  # turned and moved across
+    assert row["align_s"] > 0 and abs(row["true_residual_yaw_deg"]) < 1.5
+    assert math.hypot(row["true_residual_x_mm"], row["true_residual_y_mm"]) < 10
+    assert row["max_tilt_deg"] <= 3.0
+
+
+def test_table_only_planning_scene_holds_no_tray():
+    from waiter_cli.manipulation.params import PROFILES
+
+    assert PROFILES["thesis"]["planning_scene"] == "table"
+    scen, world = _scene()
+    st = scen.robot.start
+    with open_client() as client:
+        sim = build_world(client, scen, world, None)
+        h = sim.handles_in_base()
+        seen = {}
+        for mode in ("table_and_tray", "table"):
+            ps = PlanningScene(world, (st.x, st.y, st.yaw))
+            try:
+                out = S.search(ps, ManipulationParams(planning_scene=mode), np.random.default_rng(3), sim.tray_model,
+                               h["right"], h["left"], (st.x, st.y, st.yaw))
+                seen[mode] = (out, ps.tray is not None, sorted(ps.obstacles))
+            finally:
+                ps.close()
+    assert not isinstance(seen["table"][0], Failure), seen["table"][0]
+    assert seen["table_and_tray"][1] and seen["table_and_tray"][2] == ["tray", "tray_table"]
+    assert not seen["table"][1] and seen["table"][2] == ["tray_table"]
