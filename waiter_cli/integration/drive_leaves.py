@@ -17,11 +17,12 @@ from __future__ import annotations
 import numpy as np
 from py_trees.common import Access
 
+from waiter_cli.manipulation.stance import compose
 from waiter_cli.skills import Failure
 
 from .geometry import stances
 from .leaves import SkillLeaf, Trial
-from .motion import CarryMonitor, compose, straight
+from .motion import CarryMonitor, straight
 
 
 def _navigate(leaf: SkillLeaf, goal, belief, held=()):
@@ -59,7 +60,7 @@ def _straight(leaf: SkillLeaf, belief, held=(), **kw):
     t.metrics["path_length_m"] = round(t.metrics.get("path_length_m", 0.0) + abs(s.travelled_m), 3)
     if not held:
         t.driven += [(x, y, float("nan")) for x, y, _ in s.truth]
-    belief = compose(belief, s.odom_delta)
+    belief = compose(belief, *s.odom_delta)
     if s.collisions:
         return belief, Failure("collision", f"{s.collisions} contact(s) with {','.join(s.collided_with)}")
     return belief, None

@@ -48,10 +48,8 @@ def straight(sim, rng, *, speed: float, acc: float, distance: float | None = Non
     robot, dt = sim.robot, sim.time_step
     held_ids = held_bodies(held, sim.bodies)
     noise = sim.scenario.sensors.odometry
-    if hasattr(WheelOdometry, "from_noise"):  # the scenario's odometry noise model (slip, radius error)
-        odom = WheelOdometry.from_noise(noise, rng, wheel_angles=robot.wheel_angles())
-    else:
-        odom = WheelOdometry(WHEEL_RADIUS, WHEEL_SEPARATION, noise.slip_sigma, rng, wheel_angles=robot.wheel_angles())
+    odom = WheelOdometry.from_noise(noise, rng, wheel_angles=robot.wheel_angles(), radius=WHEEL_RADIUS,
+                                    separation=WHEEL_SEPARATION)  # the scenario's slip and radius error
     direction = math.copysign(1.0, distance if distance is not None else speed)
     v_max, goal = abs(speed), abs(distance) if distance is not None else None
     out = Straight()
@@ -104,14 +102,6 @@ def straight(sim, rng, *, speed: float, acc: float, distance: float | None = Non
     out.travelled_m = direction * math.hypot(x, y)
     out.odom_delta = (x, y, yaw)
     return out
-
-
-def compose(pose, delta) -> tuple[float, float, float]:
-    """``pose`` (x, y, yaw) moved by ``delta`` given in its own frame."""
-    x, y, yaw = pose
-    dx, dy, dyaw = delta
-    c, s = math.cos(yaw), math.sin(yaw)
-    return (x + c * dx - s * dy, y + s * dx + c * dy, math.atan2(math.sin(yaw + dyaw), math.cos(yaw + dyaw)))
 
 
 @dataclass
