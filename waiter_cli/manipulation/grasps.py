@@ -213,13 +213,26 @@ class SequenceChecker:
         jm = float(min(np.min(np.minimum(allq[:, :7] - self.ar.lower, self.ar.upper - allq[:, :7])),
                        np.min(np.minimum(allq[:, 7:] - self.al.lower, self.al.upper - allq[:, 7:]))))
         if jm < gp.min_joint_margin:
-            return fail(6, "cartesian_path", f"a joint within {math.degrees(max(jm, 0)):.1f} deg of its limit along the sequence")
+            return fail(6, "cartesian_path", f"{_tightest(self, paths, ('approach', 'lift', 'place', 'retreat'))} within "
+                        f"{math.degrees(max(jm, 0)):.1f} deg of its limit")
         keys = [paths[0][0], paths[0][-1], paths[1][-1], paths[2][-1]]
         w = min(min(K.manipulability(self.ar, q[:7]), K.manipulability(self.al, q[7:])) for q in keys)
         clr = min(sc.clearance(q[:7], q[7:], ("tray",), gp.clearance_ref * 2) for q in keys[2:])
         terms = {"joint_margin_rad": round(jm, 4), "manipulability": round(w, 5), "clearance_m": round(clr, 4)}
         score = min(jm / gp.joint_margin_ref, w / gp.manipulability_ref, clr / gp.clearance_ref)
         return SequenceCheck(True, 7, "", "", float(score), q_r, q_l, paths[0], mirrored, terms, tg)
+
+
+def _tightest(ck: SequenceChecker, paths, names) -> str:
+    """'<joint> (<segment>)': the joint closest to its limit along the sequence and where."""
+    best = (math.inf, "", "")
+    for what, path in zip(names, paths):
+        for arm, q, lo, hi in (("right", path[:, :7], ck.ar.lower, ck.ar.upper), ("left", path[:, 7:], ck.al.lower, ck.al.upper)):
+            m = np.minimum(q - lo, hi - q)
+            j = int(np.argmin(np.min(m, axis=0)))
+            if float(np.min(m)) < best[0]:
+                best = (float(np.min(m)), f"{arm} arm joint {j + 1}", what)
+    return f"{best[1]} ({best[2]})"
 
 
 def search(checker: SequenceChecker, tray_model, handles_right, handles_left, tries: int,
