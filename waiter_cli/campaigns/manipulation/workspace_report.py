@@ -9,6 +9,7 @@ offset on the table top (seen from above, the robot below), coloured by outcome.
 
 from __future__ import annotations
 
+import re
 from collections import Counter, defaultdict
 from pathlib import Path
 
@@ -60,11 +61,17 @@ def workspace_table(rows: list[dict]) -> Table:
                "arms' kinematics before any motion); its reason names what was out of reach"])
 
 
+def _grouped(reason: str) -> str:
+    """A reach reason with its numbers as N (heights, margins, fractions), to count alike ones."""
+    return re.sub(r"(?<![A-Za-z\d.])\d+(\.\d+)?", "N", reason)
+
+
 def reach_reasons(rows: list[dict]) -> Table | None:
-    c = Counter((r.get("configuration", "?"), r.get("failure_reason", "")) for r in rows if outcome(r) == REACH)
+    c = Counter((r.get("configuration", "?"), _grouped(r.get("failure_reason", ""))) for r in rows
+                if outcome(r) == REACH)
     if not c:
         return None
-    return Table(columns=["configuration", "why out of reach", "placements"],
+    return Table(columns=["configuration", "why out of reach (numbers as N; each row has its own)", "placements"],
                  rows=[[conf, why, k] for (conf, why), k in c.most_common()],
                  caption="Placements reported reach, by reason", align=list("llr"))
 
