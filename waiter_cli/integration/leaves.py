@@ -222,15 +222,16 @@ class PlaceTray(SkillLeaf):
 
         t = self.trial
         table = t.p.place.table
+        surface_z = None  # the thesis's tree: the table's height from the map
         if t.p.tree.perceive_surface:
-            surf = perceive_surface(t, table, self.bb.base_belief, self.bb.picked)
-            if failed(surf):
-                return surf
+            surface_z = perceive_surface(t, table, self.bb.base_belief, self.bb.picked)
+            if failed(surface_z):
+                return surface_z
         t.scene.set_base_pose(*self.bb.base_belief)
         picked = self.bb.picked
         ex_t0 = picked.run.ex.time
         n0 = len(t.log.monitor.t)
-        res = place(t.sim, t.scene, picked, table)
+        res = place(t.sim, t.scene, picked, table, surface_z)  # lowered onto the surface it saw
         _copy_arm_samples(t, n0, t.clock, "place", ex_t0)
         t.phase("place", picked.run.ex.time - ex_t0)
         self._score(t, table)

@@ -4,9 +4,10 @@ The PTU points at the table (``params.place.look``), one depth frame is taken an
 in the base frame by the robot's kinematics; the points over the table's outline from the
 map (shrunk by 2 cm) and below the carried tray's bottom (the tray itself is in view) are
 fitted with the perception pipeline's RANSAC plane. The surface height must agree with the
-map within ``surface_tolerance_m`` (else ``Failure("surface", ...)``): the place lowers the
-tray by the map's height (``manipulation.skills.place``), so a table that is not where the
-map says is refused before the arms move. The height found is the row's ``surface_err_mm``.
+map within ``surface_tolerance_m`` (else ``Failure("surface", ...)``: a table that is not where
+the map says is refused before the arms move); the place then lowers the tray onto the height
+found (``manipulation.skills.place(..., surface_z)``, a guarded lowering that stops when the
+table carries the tray). The height found is the row's ``surface_err_mm``.
 """
 
 from __future__ import annotations
