@@ -34,3 +34,15 @@ def configuration_for(configurations: Sequence[Configuration], trial: int) -> tu
 
 def total_trials(configurations: Sequence[Configuration]) -> int:
     return sum(c.trials for c in configurations)
+
+
+def with_overrides(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """A kind's profile ``base`` with a campaign's ``params`` on top: mappings merge key by key,
+    but a campaign's ``configurations`` replace the default list, and ``pipelines`` (filled
+    in from the configurations) is not the user's to give."""
+    from waiter_cli.config.loader import deep_merge
+
+    merged = deep_merge(base, {k: v for k, v in overrides.items() if k != "pipelines"})
+    if "configurations" in overrides:
+        merged["configurations"] = overrides["configurations"]
+    return merged

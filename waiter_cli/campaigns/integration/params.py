@@ -26,14 +26,13 @@ from typing import Any
 
 from pydantic import Field
 
-from waiter_cli.campaigns.configurations import Configuration
-from waiter_cli.campaigns.perception.params import LookAt, handle_style
+from waiter_cli.campaigns.configurations import Configuration, with_overrides
+from waiter_cli.campaigns.perception.params import LookAt, configuration_pipelines
 from waiter_cli.config.base import Strict
 from waiter_cli.config.loader import deep_merge
 from waiter_cli.manipulation.params import ManipulationParams
 from waiter_cli.manipulation.params import profile_dict as manipulation_profile
 from waiter_cli.navigation.navparams import NavParams
-from waiter_cli.perception.params import PerceptionParams, pipeline_dict
 
 
 class IntegrationConfiguration(Configuration):
@@ -124,14 +123,7 @@ def make_params(profile: str, overrides: dict[str, Any], load) -> IntegrationPar
     given the perception pipeline for its tray (3 readings averaged, as the thesis's tree)."""
     base = deep_merge(copy.deepcopy(PROFILES[profile]), {"manipulation": manipulation_profile(profile),
                                                          "configurations": DEFAULT_CONFIGURATIONS})
-    merged = deep_merge(base, {k: v for k, v in overrides.items() if k != "pipelines"})
-    if "configurations" in overrides:
-        merged["configurations"] = overrides["configurations"]
-    params = IntegrationParams.model_validate(merged)
-    pipelines = {}
-    for c in params.configurations:
-        scen, _ = load(c.scenario)
-        pipe = pipeline_dict(profile, handle_style(scen), deep_merge({"readings": {"k": 3}},
-                                                                     params.perception_overrides))
-        pipelines[c.name] = PerceptionParams.model_validate(pipe).model_dump(mode="json")
+    params = IntegrationParams.model_validate(with_overrides(base, overrides))
+    pipelines = configuration_pipelines(params.configurations, profile, load,
+                                        deep_merge({"readings": {"k": 3}}, params.perception_overrides))
     return params.model_copy(update={"pipelines": pipelines})

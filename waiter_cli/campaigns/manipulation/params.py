@@ -7,12 +7,11 @@ from typing import Any
 
 from pydantic import Field
 
-from waiter_cli.campaigns.configurations import Configuration
+from waiter_cli.campaigns.configurations import Configuration, with_overrides
 from waiter_cli.campaigns.manipulation.workspace import WorkspaceSampling
-from waiter_cli.campaigns.perception.params import LookAt, handle_style
+from waiter_cli.campaigns.perception.params import LookAt, configuration_pipelines
 from waiter_cli.config.loader import deep_merge
 from waiter_cli.manipulation.params import PROFILES, ManipulationParams, profile_dict
-from waiter_cli.perception.params import PerceptionParams, pipeline_dict
 
 DEFAULT_CONFIGURATIONS = [
     {"name": "Tray1", "scenario": "cafe_manipulation", "trials": 30},
@@ -34,16 +33,9 @@ class ManipulationCampaignParams(ManipulationParams):
 def make_params(profile: str, overrides: dict[str, Any], load) -> ManipulationCampaignParams:
     """The manipulation profile with the campaign's ``params`` on top; every configuration's
     scenario resolved with ``load`` and given the perception pipeline for its tray."""
-    merged = deep_merge(profile_dict(profile), {"configurations": DEFAULT_CONFIGURATIONS})
-    merged = deep_merge(merged, {k: v for k, v in overrides.items() if k != "pipelines"})
-    if "configurations" in overrides:
-        merged["configurations"] = overrides["configurations"]
-    params = ManipulationCampaignParams.model_validate(merged)
-    pipelines = {}
-    for c in params.configurations:
-        scen, _ = load(c.scenario)
-        pipe = pipeline_dict(profile, handle_style(scen), params.perception_overrides)
-        pipelines[c.name] = PerceptionParams.model_validate(pipe).model_dump(mode="json")
+    base = deep_merge(profile_dict(profile), {"configurations": DEFAULT_CONFIGURATIONS})
+    params = ManipulationCampaignParams.model_validate(with_overrides(base, overrides))
+    pipelines = configuration_pipelines(params.configurations, profile, load, params.perception_overrides)
     return params.model_copy(update={"pipelines": pipelines})
 
 

@@ -48,3 +48,15 @@ def make_params(profile: str, overrides: dict[str, Any], scenario) -> Perception
 
 
 __all__ = ["PROFILES", "LookAt", "PerceptionCampaignParams", "handle_style", "make_params"]
+
+
+def configuration_pipelines(configurations, profile: str, load, overrides: dict[str, Any]) -> dict[str, dict]:
+    """The perception pipeline of every configuration (by name) of a campaign that perceives
+    a tray (manipulation, integration): the profile's pipeline for the handle style of the
+    tray in the configuration's scenario (resolved with ``load``), ``overrides`` on top."""
+    out = {}
+    for c in configurations:
+        scen, _ = load(c.scenario)
+        pipe = pipeline_dict(profile, handle_style(scen), overrides)
+        out[c.name] = PerceptionParams.model_validate(pipe).model_dump(mode="json")
+    return out
