@@ -9,6 +9,6 @@ seed: 2026
 profile: safe
 keep_artifacts: 5
 params:
-  goal: {x: 2.0, y: 5.25, yaw: 1.5708}
+  goal: {x: -0.13, y: 0.0, yaw: 0.0}          # map frame (campaigns/navigation.yaml)
 sweep:
   params.nav.max_vel_x: [0.35, 0.7, 1.1, 1.5, 1.85]

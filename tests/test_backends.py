@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 import pytest
 
 from helpers import rows_without_timing as rows, run, selftest_yaml
@@ -137,10 +138,13 @@ def test_remote_worker_drives_on_the_drivers_own_map(tmp_path, scheduler, monkey
     maps = tmp_path / "scenarios" / "maps"
     maps.mkdir(parents=True)
     shutil.copy(REPO_ROOT / "scenarios/maps/cafe.yaml", maps)
+    shutil.copy(REPO_ROOT / "scenarios/maps/cafe.json", maps)
     head, body = (REPO_ROOT / "scenarios/maps/cafe.pgm").read_bytes().split(b"\n255\n", 1)
     w, h = map(int, head.split(b"\n")[-1].split())
     img = np.frombuffer(body, np.uint8).reshape(h, w).copy()
-    img[108:125, 146:164] = 0  # occupied around the goal (2.0, 5.25)
+    ox, oy = yaml.safe_load((maps / "cafe.yaml").read_text())["origin"][:2]
+    col, row = int((-0.13 - ox) / 0.05), h - 1 - int((0.0 - oy) / 0.05)  # the goal's cell (map frame)
+    img[row - 8:row + 9, col - 9:col + 9] = 0  # occupied around the goal
     (maps / "cafe.pgm").write_bytes(head + b"\n255\n" + img.tobytes())
     monkeypatch.chdir(tmp_path)
     for out, args in (("local", ["--workers", "1"]), ("dask", ["--backend", "dask", "--scheduler", scheduler])):

@@ -173,7 +173,7 @@ trials: 2
 params:
   runs_per_configuration: 1
   configurations:
-    - {{name: wall, scenario: nav_near_wall, goal: {{x: 4.15, y: 2.0, yaw: 0.0}}, {key}}}
+    - {{name: wall, scenario: nav_near_wall, goal: {{x: -3.38, y: -2.15, yaw: -1.5708}}, {key}}}
 """
 
 

@@ -16,7 +16,7 @@ scenario: nav_cafe
 trials: 2
 seed: 11
 params:
-  goal: {x: 0.9, y: 2.7, yaw: 1.0}
+  goal: {x: -2.68, y: 1.1, yaw: -0.5708}
 """
 
 TABLE8 = """\
@@ -28,8 +28,8 @@ seed: 11
 params:
   runs_per_configuration: 1
   configurations:
-    - {name: goal too close to the wall, scenario: nav_near_wall, goal: {x: 4.15, y: 2.0, yaw: 0.0}, outcome: refuse}
-    - {name: goal between the tables, scenario: nav_cafe, goal: {x: 0.9, y: 2.7, yaw: 1.0}}
+    - {name: goal too close to the wall, scenario: nav_near_wall, goal: {x: -3.38, y: -2.15, yaw: -1.5708}, outcome: refuse}
+    - {name: goal between the tables, scenario: nav_cafe, goal: {x: -2.68, y: 1.1, yaw: -0.5708}}
 """
 
 

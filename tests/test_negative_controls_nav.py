@@ -1,11 +1,13 @@
 """Negative controls for navigation (issue 15): (c) the error is earned from the map: the same
-short drive on the shipped map shifted 0.10 m in x ends about 0.10 m off in the world frame,
-on the map as made within a few mm; (a) the true pose unreadable while driving gives the
+short drive (goal in the map frame) on the shipped map shifted 0.10 m in x, with the map's
+registration left as it was, ends about 0.10 m off in the world frame, on the map as made
+within 20 mm (its registration error included); (a) the true pose unreadable while driving gives the
 same drive."""
 
 from __future__ import annotations
 
 import csv
+import math
 import re
 from pathlib import Path
 
@@ -20,7 +22,7 @@ scenario: nav_cafe
 trials: 1
 seed: 11
 params:
-  goal: {{x: 0.9, y: 2.7, yaw: 1.0}}
+  goal: {{x: -2.68, y: 1.1, yaw: -0.5708}}
   map: {map}
 """
 
@@ -31,26 +33,34 @@ def _shifted_map(folder: Path, dx: float) -> Path:
     m = re.search(r"origin: \[([-\d.]+), ([-\d.]+), ([-\d.]+)\]", text)
     ox = float(m.group(1)) + dx
     out = folder / "cafe_shifted.yaml"
+    (folder / "cafe_shifted.json").write_text((src / "cafe.json").read_text())  # the registration believed
     out.write_text(text.replace(m.group(0), f"origin: [{ox}, {m.group(2)}, {m.group(3)}]")
                    .replace("image: cafe.pgm", f"image: {src / 'cafe.pgm'}"))
     return out
 
 
-def _error_mm(tmp_path, name, map_path) -> float:
+def _drive(tmp_path, name, map_path) -> dict:
     f = tmp_path / f"{name}.yaml"
     f.write_text(DRIVE.format(map=map_path))
     res = run(f, "--out", tmp_path / name, "--workers", 1)
     assert res.exit_code in (0, 1), res.output
     row = next(csv.DictReader(open(tmp_path / name / "nav_shift" / "trials.csv")))
     assert row["collisions"] == "0", row
-    return float(row["pos_error_mm"])
+    return row
 
 
 def test_a_map_shifted_by_10_cm_shifts_the_world_frame_error_by_10_cm(tmp_path):
-    made = _error_mm(tmp_path, "made", Path(__file__).resolve().parents[1] / "scenarios" / "maps" / "cafe.yaml")
-    shifted = _error_mm(tmp_path, "shifted", _shifted_map(tmp_path, 0.10))
-    assert made < 20.0, made
-    assert 70.0 < shifted - made < 130.0, (made, shifted)
+    made = _drive(tmp_path, "made", Path(__file__).resolve().parents[1] / "scenarios" / "maps" / "cafe.yaml")
+    shifted = _drive(tmp_path, "shifted", _shifted_map(tmp_path, 0.10))
+    assert float(made["pos_error_mm"]) < 20.0, made
+    # the world-frame error vector moves by the shift (its length need not: the map's own
+    # 16 mm error and the shift add as vectors)
+    moved = math.hypot(float(shifted["achieved_world_x"]) - float(made["achieved_world_x"]),
+                       float(shifted["achieved_world_y"]) - float(made["achieved_world_y"]))
+    assert 0.07 < moved < 0.13, (made, shifted)
+    assert float(shifted["pos_error_mm"]) > 60.0, shifted
+    # the map's registration file is the one believed, so the map part does not see the shift
+    assert shifted["map_error_mm"] == made["map_error_mm"]
 
 
 def test_the_drive_never_reads_the_true_pose(tmp_path, monkeypatch):

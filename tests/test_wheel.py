@@ -27,8 +27,9 @@ DATA = ("campaigns", "scenarios", "scenarios/worlds", "scenarios/maps", "robot_m
 def shipped() -> list[str]:
     """Every data file of the repository, as the wheel must hold it."""
     files = [f"waiter_cli/_data/{d}/{p.name}" for d in DATA for p in sorted((REPO_ROOT / d).glob("*"))
-             if p.is_file() and p.suffix in (".yaml", ".urdf", ".pgm")]
+             if p.is_file() and (p.suffix in (".yaml", ".urdf", ".pgm") or p.parent.name == "maps")]
     files += [f"waiter_cli/thesis/{p.name}" for p in sorted((REPO_ROOT / "waiter_cli/thesis").glob("*.csv"))]
+    assert "waiter_cli/_data/scenarios/maps/cafe.json" in files  # the map's registration (map frame -> world)
     assert "waiter_cli/_data/scenarios/maps/cafe.pgm" in files and "waiter_cli/_data/robot_models/phoebe.urdf" in files
     return files
 

@@ -1,6 +1,6 @@
 image: cafe.pgm
 resolution: 0.05
-origin: [-5.725, -11.675, 0.0]
+origin: [-22.075000000000003, -5.025, 0.0]
 negate: 0
 occupied_thresh: 0.65
 free_thresh: 0.196

@@ -26,7 +26,12 @@ from .motion import CarryMonitor, straight
 
 
 def _navigate(leaf: SkillLeaf, goal, belief, held=()):
-    """Navigator from ``belief`` to ``goal``; (estimate, None) or (None, Failure)."""
+    """Navigator from ``belief`` to ``goal`` (both in the world's frame, where the tables and the
+    planning scene are); (estimate, None) or (None, Failure). The navigator works in the map's
+    own frame: the poses go onto the map and the estimate comes back through the map's
+    drawing (``MapFrame.content``), so the map's registration error reaches the pick and the
+    place, as a semantic layer drawn on a real map would."""
+    from waiter_cli.navigation.mapframe import MapFrame
     from waiter_cli.navigation.navigator import Navigator, driven_length
     from waiter_cli.navigation.skill import nav_failure
 
@@ -37,7 +42,9 @@ def _navigate(leaf: SkillLeaf, goal, belief, held=()):
         c = t.p.carry
         nav = nav.model_copy(update={"ptu_pan": t.p.look_up.pan, "ptu_tilt": t.p.look_up.tilt,
                                      "drive_timestep": c.drive_timestep, "solver_iterations": c.solver_iterations})
-    res = Navigator(t.sim, t.grid, nav, rngs, belief, held=held).go_to(goal)
+    frame = t.map_frame or MapFrame()  # the world's poses (tables, the belief) placed on the map by its drawing
+    res = Navigator(t.sim, t.grid, nav, rngs, frame.to_map(belief, "content"), held=held).go_to(
+        frame.to_map(goal, "content"))
     t.nav_events += [(round(t.clock + s, 2), leaf.name, what) for s, what in res.events]
     t.phase("drive", res.sim_s)
     t.collided(res.collisions, res.collided_with)
@@ -49,7 +56,7 @@ def _navigate(leaf: SkillLeaf, goal, belief, held=()):
     if not held:
         t.driven += [(float(x), float(y), float("nan")) for x, y, _ in res.driven]
     fail = nav_failure(res)
-    return (None, fail) if fail is not None else (tuple(float(v) for v in res.estimate), None)
+    return (None, fail) if fail is not None else (frame.to_world(res.estimate, "content"), None)
 
 
 def _straight(leaf: SkillLeaf, belief, held=(), **kw):

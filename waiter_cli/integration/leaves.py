@@ -30,9 +30,10 @@ class Trial:
     conf: Any            # the configuration
     sim: Any             # SimWorld
     scene: Any           # PlanningScene
-    grid: Any            # the navigation map
+    grid: Any            # the navigation map (its own frame)
     pipeline: Any        # PerceptionParams
     log: Any = None      # ArmLog of pick and place
+    map_frame: Any = None  # MapFrame: the map's registration (None: the map is in the world frame)
     clock: float = 0.0   # simulated seconds so far
     metrics: dict = field(default_factory=dict)
     phases: list = field(default_factory=list)   # (name, t0, t1) in trial time

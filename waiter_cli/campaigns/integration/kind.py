@@ -101,13 +101,13 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
     from waiter_cli.sim.world import build_world
 
     scen, world = ctx.resolved.scenario_for(conf.scenario)
-    grid = load_nav_map(p.map, world)
+    nav_map = load_nav_map(p.map, world)
     pipe = PerceptionParams.model_validate(p.pipelines[conf.name])
     t0 = time.perf_counter()
     with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, world, ctx.rng("placement"))
         scene = PlanningScene(world, obstacles=(scen.tray.table,))
-        trial = Trial(ctx, p, conf, sim, scene, grid, pipe, log=ArmLog())
+        trial = Trial(ctx, p, conf, sim, scene, nav_map.grid, pipe, log=ArmLog(), map_frame=nav_map.frame)
         try:
             st = scen.robot.start  # where the robot believes it starts (no localisation before the first drive)
             root = build(trial, conf.go_to_tray_table, (st.x, st.y, st.yaw))

@@ -2,8 +2,11 @@
 
 Task description: build the scenario's world (for Table 8 the configuration's scenario,
 e.g. with an added obstacle that is not in the map), load the map made by ``waiter map``
-(``scenarios/maps/WORLD.yaml``; built once per process with the mapper if missing), and
-drive to the goal with :class:`Navigator` (sensors only: LiDAR, depth camera, wheel odometry).
+(``scenarios/maps/WORLD.yaml``, in its own frame, the mapping run's start pose, with its
+registration ``WORLD.json``; built once per process with the mapper if missing), and drive
+to the goal, given in the map frame as with ROS, with :class:`Navigator` (sensors only:
+LiDAR, depth camera, wheel odometry). See :func:`drive_trial` for the start pose and the
+world-frame scoring (``navigation.mapframe``).
 
 Randomizations (per trial seed): the start-pose jitter (``placement``), LiDAR and depth
 noise (``lidar``, ``camera``), wheel slip (``odometry``), the particle filter (``pf``).
@@ -47,23 +50,37 @@ from waiter_cli.navigation.navparams import NavParams
 
 
 def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams, map_ref: str, artifacts: bool):
-    """Build the scene, navigate, score against ground truth. Returns (metrics, nav result, sim stats)."""
+    """Build the scene, navigate to ``goal`` (map frame), score against ground truth. Returns
+    (metrics, nav result, artifacts).
+
+    The particle filter starts from the scenario's nominal start pose placed on the map by the
+    map's drawing (``MapFrame.content``, as a user's "2D Pose Estimate"; the start's jitter
+    stays unknown). Scoring (ground truth, after the drive): the true pose expressed in the map
+    frame through the map frame's true place in the world (``MapFrame.frame``), so
+    ``pos_error_mm`` is the world-frame error including the map's own error;
+    ``map_error_mm`` is that part (where the map's drawing puts the goal against where the map
+    frame does) and ``nav_error_mm`` the rest (the true pose against the map's drawing)."""
     from waiter_cli.campaigns.navigation.maps import load_nav_map
     from waiter_cli.navigation.navigator import Navigator, driven_length
     from waiter_cli.sim.client import open_client
     from waiter_cli.sim.world import build_world
 
-    grid = load_nav_map(map_ref, world)
+    nav_map = load_nav_map(map_ref, world)
+    frame = nav_map.frame
+    st = scen.robot.start
+    start_guess = frame.to_map((st.x, st.y, st.yaw), "content")
     t0 = time.perf_counter()
     with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, world, ctx.rng("placement"))
-        st = scen.robot.start
         rngs = {k: ctx.rng(k) for k in ("lidar", "camera", "odometry", "pf")}
-        nav = Navigator(sim, grid, settings, rngs, (st.x, st.y, st.yaw))
+        nav = Navigator(sim, nav_map.grid, settings, rngs, start_guess)
         res = nav.go_to((goal.x, goal.y, goal.yaw))
-        ax, ay, ayaw = sim.robot.base_pose()  # ground truth, for scoring only
+        truth = sim.robot.base_pose()  # ground truth (world), for scoring only
         start = sim.robot_start
     wall = time.perf_counter() - t0
+    ax, ay, ayaw = frame.to_map(truth)  # the true pose in the map frame
+    gw = frame.to_world((goal.x, goal.y, goal.yaw))
+    cw = frame.to_world((goal.x, goal.y, goal.yaw), "content")
     yaw_err = abs((ayaw - goal.yaw + math.pi) % (2 * math.pi) - math.pi)
     m: dict[str, Any] = {
         "goal_x": goal.x, "goal_y": goal.y, "goal_theta": goal.yaw,
@@ -71,6 +88,8 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams,
         "estimated_x": round(float(res.estimate[0]), 4), "estimated_y": round(float(res.estimate[1]), 4),
         "estimated_theta": round(float(res.estimate[2]), 4),
         "pos_error_mm": round(1000 * math.hypot(ax - goal.x, ay - goal.y), 1),
+        "map_error_mm": round(1000 * math.hypot(cw[0] - gw[0], cw[1] - gw[1]), 1),
+        "nav_error_mm": round(1000 * math.hypot(truth[0] - cw[0], truth[1] - cw[1]), 1),
         "yaw_error_rad": round(yaw_err, 4),
         "loc_error_mm": round(1000 * math.hypot(ax - res.estimate[0], ay - res.estimate[1]), 1),
         "reached": bool(res.reached), "collisions": int(res.collisions),
@@ -78,14 +97,20 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams,
         "nav_time_s": round(res.sim_s, 2), "path_length_m": round(driven_length(res.driven), 3),
         "planned_length_m": round(res.planned_length_m, 3), "max_speed": round(res.max_speed, 3),
         "replans": res.replans, "recoveries": res.recoveries, "backed_up_m": round(res.backed_up_m, 3),
+        "goal_world_x": round(gw[0], 4), "goal_world_y": round(gw[1], 4),
+        "achieved_world_x": round(float(truth[0]), 4), "achieved_world_y": round(float(truth[1]), 4),
         "start_x": round(start[0], 4), "start_y": round(start[1], 4), "start_yaw": round(start[2], 4),
+        "map_registered": frame.registered,
         "drive_wall_s": round(wall, 3),  # world building + navigation (nav_time_s / drive_wall_s: the speed-up)
     }
     m.update({k: round(v, 4) for k, v in res.timings.items()})
     arts = {}
-    if artifacts:
+    if artifacts:  # both in the map frame (the driven path is the truth through MapFrame.frame)
+        driven = np.asarray(res.driven, dtype=float).reshape(-1, 3)
+        if len(driven):
+            driven = np.array([frame.to_map(q) for q in driven])
         arts = {"planned": np.asarray(res.planned_path, dtype=np.float32),
-                "driven": np.asarray(res.driven, dtype=np.float32)}
+                "driven": driven.astype(np.float32)}
     return m, res, arts
 
 

@@ -1,46 +1,73 @@
 """The map a navigation trial drives on: the campaign's, the shipped one made by
-``waiter map WORLD``, or (if there is none) one built once per process by the mapper."""
+``waiter map WORLD``, or (if there is none) one built once per process by the mapper; with
+its frame (:class:`waiter_cli.navigation.mapframe.MapFrame`, from ``WORLD.json`` beside the
+map YAML: the map's registration to the world, for scoring and for placing the world's poses
+on the map)."""
 
 from __future__ import annotations
 
 import functools
 import os
 import re
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
+
+
+@dataclass(frozen=True)
+class NavMap:
+    grid: Any   # OccupancyGrid, map frame
+    frame: Any  # MapFrame: where the map frame lies in the world
+
+
+def registration_path(yaml_path: Path) -> Path:
+    """``WORLD.json`` beside ``WORLD.yaml``: the registration ``waiter map`` wrote."""
+    return Path(yaml_path).with_suffix(".json")
 
 
 @functools.lru_cache(maxsize=4)
-def _mapped(world_name: str):
+def _mapped(world_name: str) -> NavMap:
     from waiter_cli.config.resolve import load_world
+    from waiter_cli.navigation.mapframe import MapFrame
     from waiter_cli.navigation.mapping import build_map
 
-    return build_map(load_world(world_name)).world_frame_grid()  # the map placed in the world frame
+    res = build_map(load_world(world_name))
+    return NavMap(res.grid, MapFrame.from_summary(res.scores))
 
 
-def load_nav_map(ref: str, world):
+def _from_files(yaml_path: Path, json_path: Path | None) -> NavMap:
+    from waiter_cli.navigation.mapframe import MapFrame
+    from waiter_cli.navigation.mapio import load_map
+
+    return NavMap(load_map(yaml_path), MapFrame.load(json_path))
+
+
+def load_nav_map(ref: str, world) -> NavMap:
     """The map for navigating ``world``: ``ref`` (a map YAML path), else
     ``scenarios/maps/WORLD.yaml`` (cwd first, then the shipped one), else built once per
     process by the mapper (as ``waiter map WORLD`` would). On a backend that ships the
     driver's input files (dask: workers may be on other machines, in other folders), the
     map the driver found and fingerprinted (``map_files``), never a lookup on the worker."""
-    from waiter_cli.navigation.mapio import load_map
     from waiter_cli.paths import data_dirs, shipped_inputs
 
     shipped = shipped_inputs()
     if shipped is not None:
-        path = shipped.get(f"map/{Path(ref).name if ref else world.name + '.yaml'}")
-        return _load_shipped(path, shipped) if path is not None else _mapped(world.name)
+        name = Path(ref).name if ref else world.name + ".yaml"
+        path = shipped.get(f"map/{name}")
+        if path is None:
+            return _mapped(world.name)
+        return _load_shipped(path, shipped, shipped.get(f"map/{Path(name).stem}.json"))
     if ref:
-        return load_map(Path(ref))
+        return _from_files(Path(ref), registration_path(Path(ref)))
     for d in data_dirs("scenarios/maps"):
         if (d / f"{world.name}.yaml").is_file():
-            return load_map(d / f"{world.name}.yaml")
+            return _from_files(d / f"{world.name}.yaml", registration_path(d / f"{world.name}.yaml"))
     return _mapped(world.name)
 
 
-def _load_shipped(yaml_path: Path, shipped: dict[str, Path]):
+def _load_shipped(yaml_path: Path, shipped: dict[str, Path], json_path: Path | None) -> NavMap:
     """Load a shipped map YAML whose image was shipped beside it under ``map/NAME``."""
-    from waiter_cli.navigation.mapio import load_map, map_image_path
+    from waiter_cli.navigation.mapio import map_image_path
 
     image = shipped.get(f"map/{map_image_path(yaml_path).name}")
     if image is not None and map_image_path(yaml_path) != image:  # the YAML names it by another path
@@ -48,11 +75,12 @@ def _load_shipped(yaml_path: Path, shipped: dict[str, Path]):
         yaml_path, tmp = image.parent / f"_{yaml_path.name}", image.parent / f"_{yaml_path.name}.{os.getpid()}"
         tmp.write_text(text)
         os.replace(tmp, yaml_path)
-    return load_map(yaml_path)
+    return _from_files(yaml_path, json_path)
 
 
 def map_files(ref: str, world) -> dict[str, Path]:
-    """The files ``load_nav_map`` reads (map YAML and its image), for the fingerprint; {} when
+    """The files ``load_nav_map`` reads (map YAML, its image and its registration if there is
+    one), for the fingerprint; {} when
     no map file exists (the mapper builds one). A named map that is not there or does not
     name its image raises ValueError (bad input)."""
     from waiter_cli.navigation.mapio import map_image_path
@@ -72,4 +100,14 @@ def map_files(ref: str, world) -> dict[str, Path]:
         image = map_image_path(path)
     except (OSError, ValueError) as exc:
         raise ValueError(f"map: {exc}") from None
-    return {f"map/{path.name}": path, f"map/{image.name}": image}
+    out = {f"map/{path.name}": path, f"map/{image.name}": image}
+    reg = registration_path(path)
+    if is_file(reg):
+        from waiter_cli.navigation.mapframe import MapFrame
+
+        try:
+            MapFrame.load(reg)  # checked here, at load: a broken registration is bad input
+        except ValueError as exc:
+            raise ValueError(f"map: {exc}") from None
+        out[f"map/{reg.name}"] = reg
+    return out

@@ -54,7 +54,8 @@ def _old_spelling(conf: Any, i: int) -> Any:
 
 
 class NavigationParams(Strict):
-    goal: Goal = Goal(x=2.0, y=5.25, yaw=1.5708)
+    goal: Goal = Field(Goal(x=-0.13, y=0.0, yaw=0.0), description="map frame (the shipped cafe map's: world "
+                       "(2.0, 5.25, pi/2), in front of the tray table)")
     map: str = Field("", description="map YAML (ROS map_server); default scenarios/maps/WORLD.yaml")
     nav: NavParams = NavParams()
     artifacts: bool = True

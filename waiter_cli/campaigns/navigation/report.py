@@ -25,14 +25,17 @@ def _profile(resolved) -> str:
 
 def table7(rows: list[dict], resolved: dict) -> list[Block]:
     """Our Table 7 (goal and achieved pose per trial), its summary and the failed trials."""
-    head = ["test"] + T7_COLUMNS + ["pos_error_mm", "yaw_error_rad", "nav_time_s", "path_length_m", "collisions",
-                                    "status"]
+    head = ["test"] + T7_COLUMNS + ["pos_error_mm", "map_error_mm", "nav_error_mm", "yaw_error_rad", "nav_time_s",
+                                    "path_length_m", "collisions", "status"]
     body = [[r["trial"] + 1, *(num(r.get(c)) for c in T7_COLUMNS), num(r.get("pos_error_mm")),
-             num(r.get("yaw_error_rad")), num(r.get("nav_time_s")), num(r.get("path_length_m")), r.get("collisions"),
-             r["status"]] for r in rows]
-    caption = (f"Repeatability of one goal, achieved pose from the simulator's ground truth (thesis Table 7; "
-               f"profile {_profile(resolved)}):")
-    return [Table(head, body, caption, digits=[None] + [4] * len(T7_COLUMNS) + [1, 4, 1, 2, None, None],
+             num(r.get("map_error_mm")), num(r.get("nav_error_mm")), num(r.get("yaw_error_rad")),
+             num(r.get("nav_time_s")), num(r.get("path_length_m")), r.get("collisions"), r["status"]] for r in rows]
+    caption = (f"Repeatability of one goal (map frame), achieved pose from the simulator's ground truth placed in "
+               f"the map frame by the map frame's true pose in the world (thesis Table 7; profile "
+               f"{_profile(resolved)}). pos_error_mm is the world-frame error, map registration included; "
+               f"map_error_mm is the part due to the map (where its drawing puts the goal against where its frame "
+               f"does), nav_error_mm the true pose against the map's drawing:")
+    return [Table(head, body, caption, digits=[None] + [4] * len(T7_COLUMNS) + [1, 1, 1, 4, 1, 2, None, None],
                   fold=True),
             table7_paragraph(rows), *failed_trials(rows)]
 
@@ -44,11 +47,13 @@ def table7_paragraph(rows: list[dict]) -> Paragraph:
     s = table7_summary(rows)
     e = [1000 * np.hypot(float(r["achieved_x"]) - float(r["goal_x"]), float(r["achieved_y"]) - float(r["goal_y"]))
          for r in table("table7_navigation_repeatability")]
-    f = {k: cell_text(s.get(k), 1 if k.startswith("pos") else 4)
-         for k in ("pos_error_mm_mean", "pos_error_mm_max", "yaw_error_rad_mean", "yaw_error_rad_max")}
+    f = {k: cell_text(s.get(k), 4 if k.startswith("yaw") else 1)
+         for k in ("pos_error_mm_mean", "pos_error_mm_max", "yaw_error_rad_mean", "yaw_error_rad_max",
+                   "map_error_mm_mean", "nav_error_mm_mean")}
     return Paragraph(f"Reached {s['reached']}/{s['trials']}, passed {s['pass']}/{s['trials']}, "
-                     f"collisions {s['collisions']}. Position error mean {f['pos_error_mm_mean']} mm "
-                     f"(max {f['pos_error_mm_max']}), yaw error mean {f['yaw_error_rad_mean']} rad "
+                     f"collisions {s['collisions']}. Position error in the world frame mean {f['pos_error_mm_mean']} mm "
+                     f"(max {f['pos_error_mm_max']}; of it the map's registration {f['map_error_mm_mean']} mm, "
+                     f"navigation against the map {f['nav_error_mm_mean']} mm), yaw error mean {f['yaw_error_rad_mean']} rad "
                      f"(max {f['yaw_error_rad_max']}); thesis: 44.6 mm (max 74 mm), ~0.011 rad. "
                      f"(The thesis's rows recomputed: mean {np.mean(e):.1f} mm, max {np.max(e):.1f} mm.)")
 
@@ -67,7 +72,8 @@ def table7_summary(rows: list[dict]) -> dict:
            "reached": sum(bool(r.get("reached")) for r in rows),
            "collisions": int(sum(int(r.get("collisions") or 0) for r in rows))}
     reached = [r for r in rows if r.get("reached")]
-    for k in ("pos_error_mm", "yaw_error_rad", "loc_error_mm", "nav_time_s", "path_length_m"):
+    for k in ("pos_error_mm", "map_error_mm", "nav_error_mm", "yaw_error_rad", "loc_error_mm", "nav_time_s",
+              "path_length_m"):
         v = _vals(reached, k)
         if len(v):
             out[f"{k}_mean"], out[f"{k}_max"] = float(np.mean(v)), float(np.max(v))
@@ -137,31 +143,38 @@ def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Pa
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     world = load_world(resolved["world"]["name"]) if "world" in resolved else load_world("cafe")
+    from waiter_cli.navigation.mapframe import MapFrame
+
     try:
-        grid = load_nav_map(resolved.get("params", {}).get("map", ""), world)
+        nav_map = load_nav_map(resolved.get("params", {}).get("map", ""), world)
+        grid, frame = nav_map.grid, nav_map.frame
     except Exception:
-        grid = None
+        grid, frame = None, MapFrame()
     arts = {}
     d = Path(artifacts_dir)
     if d.exists():
         for f in sorted(d.glob("trial_*.npz")):
             arts[int(f.stem.split("_")[1])] = np.load(f)
-    fig, ax = plt.subplots(figsize=(6, 11))
+    aspect = (grid.bounds[3] - grid.bounds[1]) / max(1e-6, grid.bounds[2] - grid.bounds[0]) if grid is not None else 1.8
+    fig, ax = plt.subplots(figsize=(6, 11) if aspect >= 1 else (11, 6))
     if grid is not None:
         img = np.full(grid.data.shape, 0.6)
         img[grid.data == 0] = 1.0
         img[grid.data >= 65] = 0.0
         x0, y0, x1, y1 = grid.bounds
         ax.imshow(img, cmap="gray", origin="lower", extent=(x0, x1, y0, y1), vmin=0, vmax=1)
-    for obj in world.objects:  # table tops and added objects are not in the LiDAR map: outline them
+    for obj in world.objects:  # table tops are not in the LiDAR map: outline them (map frame, by the map frame's pose)
         if getattr(obj, "shape", "") == "table":
             tt = world.table_types[obj.type]
-            r = tt.top_size[0] / 2
+            r, h = tt.top_size[0] / 2, tt.top_size[1] / 2
             if tt.top == "round":
-                ax.add_patch(plt.Circle((obj.pose.x, obj.pose.y), r, fill=False, ec="tab:brown", lw=0.6, ls=":"))
+                a = np.linspace(0, 2 * np.pi, 40)
+                pts = np.stack([obj.pose.x + r * np.cos(a), obj.pose.y + r * np.sin(a)], -1)
             else:
-                ax.add_patch(plt.Rectangle((obj.pose.x - r, obj.pose.y - tt.top_size[1] / 2), 2 * r, tt.top_size[1],
-                                           fill=False, ec="tab:brown", lw=0.6, ls=":"))
+                c, s_ = np.cos(obj.pose.yaw), np.sin(obj.pose.yaw)
+                loc = np.array([[-r, -h], [r, -h], [r, h], [-r, h], [-r, -h]])
+                pts = np.stack([obj.pose.x + c * loc[:, 0] - s_ * loc[:, 1], obj.pose.y + s_ * loc[:, 0] + c * loc[:, 1]], -1)
+            ax.plot(*frame.points_to_map(pts).T, color="tab:brown", lw=0.6, ls=":")
     cmap = plt.get_cmap("tab10")
     for r in rows:
         a = arts.get(r["trial"])
@@ -177,7 +190,7 @@ def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Pa
     for r in rows:
         if r.get("goal_x") is not None:
             ax.plot(r["goal_x"], r["goal_y"], "r*", ms=7)
-    ax.set_title("map, planned (dashed) and driven (solid, ground truth) paths", fontsize=9)
+    ax.set_title("map frame: map, planned (dashed) and driven (solid, ground truth) paths", fontsize=9)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     written.append(save_figure(fig, out_dir / "paths.png"))
