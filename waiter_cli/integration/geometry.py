@@ -18,51 +18,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from waiter_cli.config.world import Box, Cylinder, Table, World
+from waiter_cli.config.outlines import Shape, shapes, top_outline
+from waiter_cli.config.world import Table, World
 
 # Phoebe's footprint with the arms folded (as navigation.costmap.PHOEBE_FOOTPRINT)
 FOOTPRINT = np.array([[0.045, -0.46], [-0.278, -0.218], [-0.278, 0.218],
                       [0.045, 0.46], [0.278, 0.218], [0.278, -0.218]])
-
-
-@dataclass(frozen=True)
-class Shape:
-    """A plan-view outline: a rectangle (centre, half sizes, yaw) or a circle (radius)."""
-
-    name: str
-    x: float
-    y: float
-    half: tuple[float, float] = (0.0, 0.0)
-    yaw: float = 0.0
-    radius: float = 0.0
-
-    def distance(self, pts: np.ndarray) -> np.ndarray:
-        """Distance from each point (N, 2) to the shape (0 inside)."""
-        d = np.asarray(pts, float) - (self.x, self.y)
-        if self.radius > 0:
-            return np.maximum(np.hypot(d[:, 0], d[:, 1]) - self.radius, 0.0)
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        local = np.abs(np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1))
-        out = np.maximum(local - self.half, 0.0)
-        return np.hypot(out[:, 0], out[:, 1])
-
-
-def shapes(world: World) -> list[Shape]:
-    """Every object's plan-view outline (a table: its top and its foot, whichever is larger)."""
-    out = []
-    for o in world.objects:
-        if isinstance(o, Table):
-            tt = world.table_types[o.type]
-            if tt.top == "round":
-                out.append(Shape(o.name, o.pose.x, o.pose.y, radius=max(tt.top_size[0], tt.foot[0]) / 2))
-            else:
-                half = (max(tt.top_size[0], tt.foot[0]) / 2, max(tt.top_size[1], tt.foot[1]) / 2)
-                out.append(Shape(o.name, o.pose.x, o.pose.y, half, o.pose.yaw))
-        elif isinstance(o, Box):
-            out.append(Shape(o.name, o.pose.x, o.pose.y, (o.size[0] / 2, o.size[1] / 2), o.pose.yaw))
-        elif isinstance(o, Cylinder):
-            out.append(Shape(o.name, o.pose.x, o.pose.y, radius=o.radius))
-    return out
 
 
 def wall_distance(world: World, pts: np.ndarray) -> np.ndarray:
@@ -100,13 +61,9 @@ def clearance(world: World, pts: np.ndarray, skip: tuple[str, ...] = (), above: 
 
 
 def table_top(world: World, table: str) -> Shape:
-    o = world.object(table)
-    if not isinstance(o, Table):
+    if not isinstance(world.object(table), Table):
         raise ValueError(f"{table!r} is not a table of world {world.name!r}")
-    tt = world.table_types[o.type]
-    if tt.top == "round":
-        return Shape(o.name, o.pose.x, o.pose.y, radius=tt.top_size[0] / 2)
-    return Shape(o.name, o.pose.x, o.pose.y, (tt.top_size[0] / 2, tt.top_size[1] / 2), o.pose.yaw)
+    return top_outline(world, table)
 
 
 @dataclass(frozen=True)

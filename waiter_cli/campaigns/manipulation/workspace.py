@@ -30,7 +30,8 @@ from pydantic import Field, model_validator
 
 from waiter_cli.config.base import Strict
 from waiter_cli.config.scenario import Jitter, Pose2D, Scenario
-from waiter_cli.config.world import Box, Table, World
+from waiter_cli.config.outlines import top_outline
+from waiter_cli.config.world import World
 
 Range = tuple[float, float]
 
@@ -60,23 +61,6 @@ class WorkspaceSampling(Strict):
         return self
 
 
-def _edge_distance(world: World, table: str, u: np.ndarray) -> float:
-    """Distance from the table's centre to the edge of its top along the unit vector ``u``."""
-    obj = world.object(table)
-    if isinstance(obj, Table):
-        tt = world.table_types[obj.type]
-        if tt.top == "round":
-            return tt.top_size[0] / 2
-        half, yaw = np.asarray(tt.top_size, float) / 2, obj.pose.yaw
-    elif isinstance(obj, Box):
-        half, yaw = np.asarray(obj.size[:2], float) / 2, obj.pose.yaw
-    else:
-        return float(obj.radius)
-    ax = np.array([[math.cos(yaw), math.sin(yaw)], [-math.sin(yaw), math.cos(yaw)]])
-    proj = np.abs(ax @ u)
-    return float(min(h / p for h, p in zip(half, proj) if p > 1e-9))
-
-
 def sample_setup(ws: WorkspaceSampling, scenario: Scenario, world: World, index: int,
                  rng: np.random.Generator) -> tuple[Scenario, World, dict[str, Any]]:
     """The scenario and world of one workspace trial (``index``: the trial's number within its
@@ -103,7 +87,7 @@ def sample_setup(ws: WorkspaceSampling, scenario: Scenario, world: World, index:
     fwd = -u                                    # the robot's facing direction at its nominal stance
     left = np.array([-fwd[1], fwd[0]])
     facing = math.atan2(fwd[1], fwd[0])
-    pos = c + u * (_edge_distance(world, tray.table, u) + dist) + left * lateral
+    pos = c + u * (top_outline(world, tray.table).edge_distance(u) + dist) + left * lateral
     robot = scenario.robot.model_copy(update={"start": Pose2D(x=float(pos[0]), y=float(pos[1]), yaw=facing + dyaw),
                                               "start_jitter": Jitter()})
     tc = c + fwd * tray_dx + left * tray_dy
