@@ -268,3 +268,23 @@ def test_mapping_with_noisy_odometry_and_scan_matching():
         errs.append(np.hypot(*(est[:2] - p[:2])))
     assert max(errs) < 0.06
     assert occupied_f1(m.to_occupancy(), truth, observed_only=True).f1 >= 0.95
+
+
+def test_point_map_surface_points_are_unbiased_by_the_voxel_lattice():
+    """The ICP reference's surface points of a noisy wall lie on the wall wherever the wall
+    falls in the voxel lattice (plain voxel means are pulled to their voxel's centre: rows up
+    to 4 cm off, a mean bias up to 9 mm, which walked the mapping estimate by 16 mm)."""
+    from waiter_cli.navigation.scanmatch import PointMap
+
+    rng = np.random.default_rng(0)
+    for yaw in (0.0, 0.3):
+        nrm = np.array([math.cos(yaw), math.sin(yaw)])
+        tan = np.array([-nrm[1], nrm[0]])
+        for off in (0.0, 0.01, 0.02, 0.03, 0.04):  # where the wall falls in a 5 cm voxel
+            t, e = rng.uniform(-1, 1, 20000), rng.normal(0, 0.02, 20000)  # Hokuyo: sigma 2 cm
+            pm = PointMap(0.05)
+            pm.add((1.0 + off + e)[:, None] * nrm + t[:, None] * tan)
+            q = pm.points(2)
+            dn = q[np.abs(q @ tan) < 0.8] @ nrm - (1.0 + off)
+            assert abs(dn.mean()) < 0.002 and dn.std() < 0.005, (yaw, off, dn.mean(), dn.std())
+            assert pm.means(2).shape == q.shape

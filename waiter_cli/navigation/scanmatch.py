@@ -162,11 +162,25 @@ def surface_points(grid: OccupancyGrid, occupied_threshold: int = 65) -> np.ndar
 
 
 class PointMap:
-    """Scan end points accumulated in the map frame as per-voxel means (``voxel`` m): the
-    reference of scan-to-map ICP while mapping. Unlike occupied cell centres, a voxel mean
-    carries no half-cell quantisation and no bias towards the free side of a noisy wall
-    (the surface cells of a log-odds grid are its nearest hits), so the range noise averages
-    out instead of pulling every scan towards the robot."""
+    """Scan end points accumulated in the map frame per voxel (``voxel`` m; ``keys``, hit
+    ``sums`` and ``counts``): the reference of scan-to-map ICP while mapping, as surface points.
+
+    A voxel's plain mean is biased: the voxel's edges cut the range noise (sigma 2 cm on a 5 cm
+    voxel) of the wall crossing it, so a wall becomes two or three parallel rows of truncated
+    means, each pulled towards its voxel's centre, at offsets fixed by where the wall falls in the
+    map frame's voxel lattice. ICP against those rows has its equilibrium off the wall (and a
+    scan snaps to the lattice), and the estimate walked by 1.5 cm along the start heading on the
+    cafe (the walls there sit 2 cm into their voxels in the start pose's frame). :meth:`points`
+    therefore moves each voxel's mean along the local surface normal to the mean of all the hits
+    in the voxels around it that lie on the same surface (a slab across the rows, so that no
+    voxel edge truncates the noise): every row collapses onto the wall. Where the neighbourhood is
+    not line-like (corners, table columns) the plain mean is kept. Unlike occupied cell centres,
+    neither carries a bias towards the free side of a noisy wall."""
+
+    BLOCK = 2  # neighbourhood: (2 BLOCK + 1)^2 voxels for the normal
+    SLAB = 1.5  # half-width (voxels) across the surface of the hits pooled: > 3 sigma of 2 cm noise + a row
+    ALONG = 1.0  # half-width (voxels) along the surface
+    LINE = 0.1  # largest eigenvalue ratio (across / along) of a line-like neighbourhood
 
     def __init__(self, voxel: float = 0.05):
         self.voxel = float(voxel)
@@ -189,9 +203,46 @@ class PointMap:
         counts += np.bincount(inv[len(self.keys):], minlength=len(uniq))
         self.keys, self.sums, self.counts = uniq, sums, counts.astype(np.int64)
 
-    def points(self, min_count: int = 2) -> np.ndarray:
+    def means(self, min_count: int = 2) -> np.ndarray:
+        """The plain per-voxel means of the voxels with at least ``min_count`` hits."""
         keep = self.counts >= min_count
         return self.sums[keep] / self.counts[keep, None]
+
+    def points(self, min_count: int = 2) -> np.ndarray:
+        """One surface point per voxel with at least ``min_count`` hits (see the class)."""
+        idx = np.flatnonzero(self.counts >= min_count)
+        mean = self.sums / np.maximum(self.counts, 1)[:, None]
+        p = mean[idx]
+        if len(idx) < 3:
+            return p
+        b = self.BLOCK
+        di, dj = np.meshgrid(np.arange(-b, b + 1), np.arange(-b, b + 1), indexing="ij")
+        want = self.keys[idx, None] + (di.ravel() * (1 << 31) + dj.ravel())[None, :]
+        nb = np.minimum(np.searchsorted(self.keys, want), len(self.keys) - 1)
+        c = np.where(self.keys[nb] == want, self.counts[nb], 0).astype(float)  # (K, 25) hits
+        mx, my, sx, sy = mean[nb, 0], mean[nb, 1], self.sums[nb, 0], self.sums[nb, 1]
+        # the normal: count-weighted PCA of the block's voxel means (closed-form 2 x 2)
+        tot = c.sum(axis=1)  # the voxel itself is in its block: never 0
+        ux, uy = (c * mx).sum(axis=1) / tot, (c * my).sum(axis=1) / tot
+        dx, dy = mx - ux[:, None], my - uy[:, None]
+        cxx, cyy, cxy = (c * dx * dx).sum(axis=1) / tot, (c * dy * dy).sum(axis=1) / tot, (c * dx * dy).sum(axis=1) / tot
+        half, rad = (cxx + cyy) / 2, np.hypot((cxx - cyy) / 2, cxy)
+        line = half - rad <= self.LINE * (half + rad)
+        th = 0.5 * np.arctan2(2 * cxy, cxx - cyy)  # direction along the surface
+        tx, ty = np.cos(th)[:, None], np.sin(th)[:, None]
+        nx, ny = -ty, tx
+        px, py = p[:, :1].copy(), p[:, 1:].copy()
+        for _ in range(2):  # re-centred once: an outer row's slab first reaches past the wall
+            rx, ry = mx - px, my - py
+            sel = ((c > 0) & (np.abs(nx * rx + ny * ry) <= self.SLAB * self.voxel)
+                   & (np.abs(tx * rx + ty * ry) <= self.ALONG * self.voxel))
+            # the mean offset along n of every hit in the selected voxels (exact, from the sums)
+            off = np.where(sel, nx * (sx - c * px) + ny * (sy - c * py), 0.0).sum(axis=1, keepdims=True)
+            shift = off / np.maximum(np.where(sel, c, 0.0).sum(axis=1, keepdims=True), 1.0)
+            shift[~line] = 0.0
+            px, py = px + nx * shift, py + ny * shift
+        p = np.concatenate([px, py], axis=1)
+        return p
 
     def __len__(self) -> int:
         return len(self.keys)
