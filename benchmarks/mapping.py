@@ -4,7 +4,9 @@ time and scores (F1 after registration, coverage of reachable free space, regist
     python benchmarks/mapping.py [--seed S] [WORLD:SCENARIO ...]
 
 Default: cafe:cafe flat:flat flat:flat_corner office:office office:office_room. Prints one
-line per run and writes nothing (use `waiter map` for the files)."""
+line per run and writes nothing (use `waiter map` for the files). F1 is the strict one (every
+truth surface next to the connected free space), F1vis the visible one; narrow: how often the
+narrow-passage follower took over from DWA (a passage ahead, or DWA stalled)."""
 
 from __future__ import annotations
 
@@ -25,7 +27,7 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     a = ap.parse_args()
     print(f"{'world:scenario':22s} {'wall_s':>7s} {'sim_s':>6s} {'F1':>6s} {'F1vis':>6s} {'F1all':>6s} {'cover':>6s} "
-          f"{'reg_mm':>7s} {'reg_deg':>8s} {'traj_rms_mm':>11s} {'coll':>4s} stop")
+          f"{'reg_mm':>7s} {'reg_deg':>8s} {'traj_rms_mm':>11s} {'coll':>4s} {'narrow':>6s} stop")
     for run in a.runs:
         world, scen = run.split(":")
         s, _ = load_scenario(scen, Path.cwd() / "x")
@@ -34,10 +36,11 @@ def main() -> None:
             res = build_map(load_world(world), s, seed=a.seed)
         wall = time.perf_counter() - t0
         f, d = res.scores["f1"]["best"], res.scores["registration"]["difference"]
+        narrow = sum(what.startswith(("narrow passage", "DWA stalled")) for _, what in res.explored.events)
         print(f"{run:22s} {wall:7.1f} {res.explored.sim_s:6.0f} {f['f1']:6.3f} {f['f1_visible']:6.3f} "
               f"{f['f1_all_cells']:6.3f} {res.coverage:6.3f} {d['translation_mm']:7.1f} {d['yaw_deg']:8.3f} "
               f"{res.scores['trajectory_error']['from_start']['rms_mm']:11.1f} {res.explored.collisions:4d} "
-              f"{res.explored.stop_reason}")
+              f"{narrow:6d} {res.explored.stop_reason}", flush=True)
 
 
 if __name__ == "__main__":

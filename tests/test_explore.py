@@ -61,7 +61,9 @@ def test_the_flat_is_mapped_from_a_corner_in_the_start_pose_frame():
     assert s["registration"]["difference"]["translation_mm"] < 30
     assert res.coverage >= 0.95, s["coverage"]
     f1 = s["f1"]["best"]
-    assert f1["precision"] >= 0.9 and f1["f1_visible"] >= 0.9, f1
+    # every occupied map cell lies on a truth occupied cell; the strict precision (against the
+    # surfaces only) counts the noise tail behind walls, 2 cells deep in this 45 deg map frame
+    assert f1["precision_all_cells"] >= 0.95 and f1["f1"] >= 0.9 and f1["f1_visible"] >= 0.95, f1
     assert s["trajectory_error"]["from_start"]["max_mm"] < 50
 
 
@@ -111,3 +113,26 @@ def test_shipped_mapping_worlds_have_a_default_start(name):
     from waiter_cli.navigation.mapping import default_scenario
 
     assert default_scenario(load_world(name)) == name
+
+
+def test_the_robot_drives_through_a_gap_a_few_cm_wider_than_itself():
+    """Two rooms joined by a 1.2 m long corridor 1.04 m wide (Phoebe is 0.92 m wide: 6 cm each
+    side; the planning clearance leaves a 5 cm band, the narrow one 9 cm): the narrow-passage
+    follower drives it on the wheels, without contact, to map the room behind (DWA alone turned
+    in place in front of such bands until its timeouts)."""
+    from waiter_cli.navigation.explore import ExploreParams
+
+    box = {"shape": "box", "size": [1.2, 0.68, 1.0]}
+    world = World.model_validate({
+        "name": "gap", "interior": {"x": [0.0, 4.6], "y": [0.0, 2.4]}, "walls": {"thickness": 0.1, "height": 1.2},
+        "objects": [{"name": "south", **box, "pose": {"x": 2.3, "y": 0.34, "z": 0.5}},
+                    {"name": "north", **box, "pose": {"x": 2.3, "y": 2.06, "z": 0.5}}]})
+    scen, _ = load_scenario("flat", Path.cwd() / "x")
+    scen = scen.model_copy(update={"world": "gap", "robot": scen.robot.model_copy(update={
+        "start": scen.robot.start.model_copy(update={"x": 1.0, "y": 1.2, "yaw": 0.0})})})
+    res = build_map(world, scen, ExploreParams(budget_s=40.0), seed=0)
+    e = res.explored
+    assert e.collisions == 0, e.collided_with
+    assert e.trajectory_truth[:, 0].max() > 3.2, e.events  # through the corridor, into the east room
+    assert any("narrow passage" in what for _, what in e.events)
+    assert e.stop_reason == "no reachable frontier left" and res.coverage >= 0.98

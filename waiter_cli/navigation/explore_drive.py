@@ -14,10 +14,12 @@ import numpy as np
 
 from .costmap import INSCRIBED, PHOEBE_FOOTPRINT
 from .dwa import DWAParams, DWAPlanner
-from .explore import ExploreParams, ExploreResult, GrowingMap, costmaps, frontier_cells_near
+from .explore import TIGHT, ExploreParams, ExploreResult, GrowingMap, costmaps, frontier_cells_near
 from .frontiers import choose_frontier, path_distances, unknown_near
 from .localisation import compose, relative, wrap
-from .planner import GOAL_TOO_CLOSE, START_IN_COLLISION, plan
+from .narrow import NarrowDrive, plan_around_tight
+from .narrow import nearest_passable as _nearest_free
+from .planner import START_IN_COLLISION
 from .scanmatch import PointMap, ScanReference, match, scan_points
 
 
@@ -152,12 +154,14 @@ class Driver:
         self.stop(5)
 
     # ------------------------------------------------------------------ driving
-    def drive_to(self, goal, cm_of, yaw=None, timeout_s=None, watch=None, tolerance=None) -> str:
+    def drive_to(self, goal, cm_of, yaw=None, timeout_s=None, watch=None, tolerance=None, narrow=False) -> str:
         """Plan (A*) and follow (DWA) to ``goal``; ``cm_of()`` gives the costmap to plan and drive
-        on; ``watch()`` (every ``reselect_s``) may end the drive early. Returns 'reached',
-        'vanished' (watch said so), 'blocked', 'timeout' or 'no path: ...'."""
+        on; ``watch()`` (every ``reselect_s``) may end the drive early; ``narrow``: the narrow-passage
+        follower (:mod:`.narrow`) takes over from DWA where the path crosses a bottleneck. Returns
+        'reached', 'vanished' (watch said so), 'blocked', 'timeout' or 'no path: ...'."""
         p = self.p
         self.dwa.reset()
+        nd, was_narrow, stall = (NarrowDrive(p) if narrow else None), False, 0.0
         t0, path, cm, t_plan, t_watch, blocked = self.t, None, None, -1e9, self.t, 0.0
         timeout_s = timeout_s or p.goal_timeout_s
         best_d, t_best = np.inf, self.t  # progress: the distance to the goal left along the path
@@ -171,22 +175,38 @@ class Driver:
             if path is None or self.t - t_plan >= p.replan_s:
                 c0 = time.perf_counter()
                 cm = cm_of()
-                r = plan(cm, self.est[:2], goal, "dijkstra")
-                if not r.ok and r.reason == GOAL_TOO_CLOSE:  # new scans moved the keep-out over the goal
-                    moved = _nearest_free(cm, goal, 0.3)
-                    if moved is not None:
-                        goal = moved
-                        r = plan(cm, self.est[:2], goal, "dijkstra")
-                self.timings["planning_s"] += time.perf_counter() - c0
+                r, goal = self._plan(cm, goal, nd is not None)
                 if not r.ok:
+                    self.timings["planning_s"] += time.perf_counter() - c0
                     return "no path: " + r.reason
                 path, t_plan = r.path, self.t
+                if nd is not None:
+                    path = nd.update(self.grid(), cm, path, self.est[:2], self.points)
+                self.timings["planning_s"] += time.perf_counter() - c0
             if watch is not None and self.t - t_watch >= p.reselect_s:
                 t_watch = self.t
                 if watch():
                     return "vanished"
             c0 = time.perf_counter()
-            cmd = self.dwa.compute(self.est, (self.v, self.w), path, cm.window(self.est[:2], 5.0), yaw)
+            if nd is not None and nd.active(self.est, self.t):
+                if not was_narrow:
+                    self.log(f"narrow passage ahead: slow path following from ({self.est[0]:.2f}, {self.est[1]:.2f})")
+                was_narrow = True
+                cmd = nd.command(self.est, (self.v, self.w), goal, yaw, tolerance or p.goal_tolerance)
+            else:
+                if was_narrow:
+                    self.dwa.reset()
+                was_narrow = False
+                win = cm.window(self.est[:2], 5.0)
+                win.costs[win.costs == TIGHT] = INSCRIBED  # DWA keeps the full clearance
+                cmd = self.dwa.compute(self.est, (self.v, self.w), path, win, yaw)
+                # DWA turning in place (or stopped) away from the goal for long: the follower takes over
+                stall = stall + 1.0 / p.controller_hz if abs(cmd.v) < 0.02 and not self.dwa.latched else 0.0
+                if nd is not None and stall >= p.narrow_stall_s:
+                    self.log(f"DWA stalled {stall:.0f} s at ({self.est[0]:.2f}, {self.est[1]:.2f}): "
+                             "slow path following")
+                    nd.force(self.t + 2 * p.narrow_stall_s, self.est)
+                    stall = 0.0
             self.timings["dwa_s"] += time.perf_counter() - c0
             if cmd.goal_reached or (yaw is None and np.hypot(*(self.est[:2] - goal)) < (tolerance or p.goal_tolerance)):
                 return "reached"
@@ -200,6 +220,9 @@ class Driver:
                 blocked = 0.0
             self.step(cmd.v, cmd.w)
         return "timeout"
+
+    def _plan(self, cm, goal, narrow: bool):
+        return plan_around_tight(cm, self.est[:2], goal, narrow)
 
     def escape(self, grid, main, esc) -> bool:
         """Drive out of the planning keep-out (a start next to furniture): to the nearest
@@ -241,7 +264,7 @@ class Driver:
         return out == "reached" or self._passable_here(self._maps()[0], self.grid())
 
     def _maps(self):
-        return costmaps(self.grid(), self.p)
+        return costmaps(self.grid(), self.p, self.points)
 
     def _passable_here(self, main, grid, margin: float = 0.0) -> bool:
         rc = grid.world_to_cell(self.est[:2])
@@ -254,7 +277,7 @@ class Driver:
         c0 = time.perf_counter()
         choice = choose_frontier(grid, passable, self.est[:2], lam=self.p.lam, view_radius=self.p.view_radius,
                                  min_cells=self.p.min_frontier_cells, gain_radius=self.p.gain_radius,
-                                 banned=self.banned)
+                                 banned=self.banned, view_ok=passable & (main.costs != TIGHT))
         for f in choice.frontiers:  # a frontier whose view points failed three times is given up
             if f.reachable and sum(np.hypot(*(np.asarray(c) - f.centroid)) < 0.75 for c in self.failed_at) >= 3:
                 f.view, f.utility = None, 0.0
@@ -273,8 +296,8 @@ class Driver:
                 reason = f"time budget ({p.budget_s:.0f} s simulated) spent"
                 break
             grid = self.grid()
-            main, esc = costmaps(grid, p)
-            if not self._passable_here(main, grid):
+            main, esc = costmaps(grid, p, self.points)
+            if not self._passable_here(main, grid) and _nearest_free(main, self.est[:2], 0.06) is None:
                 escapes += 1
                 if escapes > 5 or not self.escape(grid, main, esc):
                     reason = "stuck: no way out of the keep-out round the robot"
@@ -300,7 +323,7 @@ class Driver:
                 return not any(frontier_cells_near(g, xy, 0.3) for xy in cells_xy)
 
             before = unknown_near(grid, cells_xy, p.gain_radius)
-            out = self.drive_to(f.view, lambda: self._maps()[0], yaw=yaw, watch=vanished)
+            out = self.drive_to(f.view, lambda: self._maps()[0], yaw=yaw, watch=vanished, narrow=True)
             if out == "reached":
                 self.stop(5)
                 seen = before - unknown_near(self.grid(), cells_xy, p.gain_radius)
@@ -316,29 +339,13 @@ class Driver:
                 self.stop(3)
         self.stop(5)
         grid = self.grid()
-        final = self.choose(grid, costmaps(grid, p)[0])
+        final = self.choose(grid, costmaps(grid, p, self.points)[0])
         if progress:
             progress(1.0, float((grid.data >= 0).sum()) * grid.resolution**2, reason)
         return ExploreResult(grid, np.array(self.est_log), np.array(self.truth),
                              np.array(self.odo_log), self.points.points(2), self.goals,
                              [f.summary() for f in final.unreachable], [f.summary() for f in final.reachable],
                              reason, self.t, self.collisions, self.collided_with, self.events, self.timings)
-
-
-def _nearest_free(cm, xy, radius: float):
-    """The centre of the passable cell (cost below inscribed) nearest ``xy`` within ``radius``, or None."""
-    rc = cm.world_to_cell(np.asarray(xy, float))
-    n = int(math.ceil(radius / cm.resolution))
-    r0, c0 = max(0, rc[0] - n), max(0, rc[1] - n)
-    sub = cm.costs[r0:rc[0] + n + 1, c0:rc[1] + n + 1] < INSCRIBED
-    cells = np.argwhere(sub) + (r0, c0)
-    if not len(cells):
-        return None
-    d = np.hypot(*(cells - rc).T)
-    if d.min() * cm.resolution > radius:
-        return None
-    best = cells[int(np.argmin(d))]
-    return np.asarray(cm.origin) + (best[::-1] + 0.5) * cm.resolution
 
 
 def _ramp(cur: float, target: float, step: float) -> float:

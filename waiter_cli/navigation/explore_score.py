@@ -10,7 +10,10 @@
   to the free space connected to the start (no sensor sees the inside of a sofa or the far
   side of an outer wall). ``f1_all_cells``: against every truth occupied cell (the old
   figure); ``f1_visible``: recall only over the surfaces a robot could see from where it
-  fits (below).
+  fits (below); ``f1_occupied_precision``: recall over the surfaces, precision against every
+  truth occupied cell (a map cell inside a wall or sofa is not a false obstacle: in a map frame
+  at 45 deg to the walls the noise tail behind a surface lands 2 cells deep, which the strict
+  precision counts wrong).
 * **Reachable free space**: the truth grid's cells the robot centre can reach (clearance
   ``reach_clearance`` from every truth obstacle, connected to the start) are sampled every
   ``sample_m``; rays cast in the truth grid all round from those samples (LiDAR range) mark
@@ -73,14 +76,17 @@ def register(map_points, truth_points, start_pose) -> tuple[Registration, object
 def reachable_space(truth: OccupancyGrid, start_xy, reach_clearance: float = 0.5, sample_m: float = 0.5,
                     range_max: float = 30.0, beams: int = 720, sensor_offset: float = 0.1,
                     edge_step: int = 4, body: OccupancyGrid | None = None,
-                    play: float = 0.1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                    play: float = 0.0,
+                    narrow_clearance: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(reachable free cells, visible occupied cells, the robot-centre region) of the truth grid.
 
-    The region: cells at least ``reach_clearance`` (the explorer's planning clearance) from
-    every obstacle the robot's body would meet (``body``: the truth cut at every height up to
-    the robot's, table tops included; default ``truth``), on a disk of radius ``play`` inside
-    that clearance (passages that leave the centre less than ``play`` to either side are not
-    drivable, :func:`.explore.drivable`), connected to the start. The LiDAR can be anywhere within
+    The region: cells at least ``reach_clearance`` (the explorer's planning clearance, where its
+    view points lie) from every obstacle the robot's body would meet (``body``: the truth cut at
+    every height up to the robot's, table tops included; default ``truth``), connected to the
+    start through cells at least ``narrow_clearance`` (the explorer's narrow passages; default
+    ``reach_clearance``) from them; with ``play`` > 0 only the cells on a disk of radius ``play``
+    inside the clearance (:func:`.explore.drivable`; the explorer's old rule, now 0: it drives
+    narrow passages with its slow follower, :mod:`.narrow`). The LiDAR can be anywhere within
     ``sensor_offset`` (its mount ahead of the base centre, any heading) of the region; rays
     are cast all round from a lattice every ``sample_m`` over those sensor positions and from
     every ``edge_step``-th cell of their rim (where the robot gets closest to things, and
@@ -89,15 +95,17 @@ def reachable_space(truth: OccupancyGrid, start_xy, reach_clearance: float = 0.5
 
     occ = truth.data >= 65
     solid = occ if body is None else occ | (body.data >= 65)
-    clear = drivable(ndimage.distance_transform_edt(~solid) * truth.resolution >= reach_clearance, play,
-                     truth.resolution)
-    labels, n = ndimage.label(clear)
+    dist = ndimage.distance_transform_edt(~solid) * truth.resolution
+    clear = drivable(dist >= reach_clearance, play, truth.resolution)
+    links = clear | (dist >= (reach_clearance if narrow_clearance is None else min(narrow_clearance,
+                                                                                  reach_clearance)))
+    labels, n = ndimage.label(links)
     region = np.zeros_like(occ)
-    if n:
+    if n and clear.any():
         cells = np.argwhere(clear)
         s = truth.world_to_cell(np.asarray(start_xy, float)[:2])
         k = labels[tuple(cells[np.argmin(np.hypot(*(cells - s).T))])]
-        region = labels == k
+        region = (labels == k) & clear
     sensor = region
     if sensor_offset > 0 and region.any():
         sensor = (ndimage.distance_transform_edt(~region) * truth.resolution <= sensor_offset) & ~occ
@@ -147,6 +155,10 @@ def coverage(grid: OccupancyGrid, reg: Registration, truth: OccupancyGrid, free_
     return float(known.mean())
 
 
+def _f1(p: float, r: float) -> float:
+    return 2 * p * r / (p + r) if p + r > 0 else 0.0
+
+
 def trajectory_error(est: np.ndarray, truth: np.ndarray, reg: Registration) -> dict:
     if not len(est):
         return {}
@@ -158,15 +170,22 @@ def trajectory_error(est: np.ndarray, truth: np.ndarray, reg: Registration) -> d
 
 
 def score(result, truth: OccupancyGrid, reach_clearance: float = 0.5, range_max: float = 30.0,
-          truth_points=None, body: OccupancyGrid | None = None, play: float = 0.1) -> dict:
+          truth_points=None, body: OccupancyGrid | None = None, play: float = 0.0,
+          narrow_clearance: float | None = None) -> dict:
     """Every score of an :class:`.explore.ExploreResult` against ``truth`` (world frame);
-    ``truth_points``: points on the true outlines (default: the truth grid's surface cells)."""
+    ``truth_points``: points on the true outlines (default: the truth grid's surface cells);
+    ``narrow_clearance`` (default: the explorer's ``narrow_inscribed``): see :func:`reachable_space`."""
+    if narrow_clearance is None:
+        from .explore import ExploreParams
+
+        narrow_clearance = ExploreParams.model_fields["narrow_inscribed"].default
     start = result.trajectory_truth[0]
     src = result.points if result.points is not None and len(result.points) >= 10 else surface_points(result.grid)
     best, m = register(src, surface_points(truth) if truth_points is None else truth_points, start)
     at_start = Registration(*(float(v) for v in start))
     diff = relative(at_start.pose, best.pose)
-    free, surf, _ = reachable_space(truth, start[:2], reach_clearance, range_max=range_max, body=body, play=play)
+    free, surf, _ = reachable_space(truth, start[:2], reach_clearance, range_max=range_max, body=body, play=play,
+                                    narrow_clearance=narrow_clearance)
     occ = truth.data >= 65
     ring = np.ones((3, 3), bool)
     surfaces = OccupancyGrid(np.where(occ & ndimage.binary_dilation(free_component(truth, start[:2]), ring), 100, 0),
@@ -178,7 +197,9 @@ def score(result, truth: OccupancyGrid, reach_clearance: float = 0.5, range_max:
         f, fa, fv = (occupied_f1(placed, t) for t in (surfaces, truth, visible))
         f1[name] = {**{k: round(v, 4) if isinstance(v, float) else v for k, v in asdict(f).items()},
                     "f1_all_cells": round(fa.f1, 4), "recall_all_cells": round(fa.recall, 4),
-                    "f1_visible": round(fv.f1, 4), "recall_visible": round(fv.recall, 4)}
+                    "f1_visible": round(fv.f1, 4), "recall_visible": round(fv.recall, 4),
+                    "precision_all_cells": round(fa.precision, 4),
+                    "f1_occupied_precision": round(_f1(fa.precision, f.recall), 4)}
     odo = trajectory_error(result.odometry_only, result.trajectory_truth, at_start)
     return {
         "registration": {
@@ -190,7 +211,8 @@ def score(result, truth: OccupancyGrid, reach_clearance: float = 0.5, range_max:
         "f1": f1,
         "coverage": {"reachable_free": round(coverage(result.grid, best, truth, free), 4),
                      "reachable_free_m2": round(float(free.sum()) * truth.resolution**2, 2),
-                     "reach_clearance_m": reach_clearance, "play_m": play},
+                     "reach_clearance_m": reach_clearance, "narrow_clearance_m": narrow_clearance,
+                     "play_m": play},
         "trajectory_error": {"best": trajectory_error(result.trajectory_est, result.trajectory_truth, best),
                              "from_start": trajectory_error(result.trajectory_est, result.trajectory_truth, at_start),
                              "odometry_only": odo},

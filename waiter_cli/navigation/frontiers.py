@@ -191,7 +191,7 @@ def unknown_near(grid: OccupancyGrid, xy, radius: float) -> float:
 def choose_frontier(grid: OccupancyGrid, passable: np.ndarray, robot_xy, lam: float = 0.2,
                     view_radius: float = 1.5, min_cells: int = 4, gain_radius: float = 1.0,
                     min_gain_m2: float = 0.05, banned=(), ban_radius: float = 0.5, candidates: int = 16,
-                    spacing: float = 0.3) -> Choice:
+                    spacing: float = 0.3, view_ok: np.ndarray | None = None) -> Choice:
     """Find the frontiers, their view points and utilities, and the best one.
 
     View points: up to ``candidates`` reachable cells within ``view_radius`` of the cluster,
@@ -203,6 +203,8 @@ def choose_frontier(grid: OccupancyGrid, passable: np.ndarray, robot_xy, lam: fl
     path): one that cannot beat the best so far keeps its cheapest candidate unscored.
 
     ``passable``: cells the robot centre may occupy (planning costmap, known free only);
+    ``view_ok``: the cells among them a view point may be on (default: all; the explorer leaves
+    out the narrow passages' tight cells, where only the slow follower drives);
     ``banned``: world points near which view points failed before (not candidates)."""
     fr = find_frontiers(grid, min_cells, gain_radius)
     live = [f for f in fr if f.gain_m2 >= min_gain_m2]
@@ -223,6 +225,8 @@ def choose_frontier(grid: OccupancyGrid, passable: np.ndarray, robot_xy, lam: fl
         seed[f.cells[:, 0] - r0, f.cells[:, 1] - c0] = False
         near = ndimage.distance_transform_edt(seed)
         ok = reach[r0:r1, c0:c1] & (near <= v)
+        if view_ok is not None:
+            ok &= view_ok[r0:r1, c0:c1]
         rc = np.argwhere(ok)
         if len(banned) and len(rc):
             xy = grid.cell_to_world(rc + (r0, c0))

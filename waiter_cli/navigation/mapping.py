@@ -239,7 +239,7 @@ def build_map(world, scenario=None, params=None, seed: int = 0, progress=None, s
     body = body_grid(world, explored.grid.resolution, scen.extra_objects)
     p = params or explore_drive.ExploreParams()
     scores = score(explored, truth, reach_clearance=p.inscribed, range_max=scen.sensors.lidar.range_max,
-                   truth_points=outline, body=body, play=p.play)
+                   truth_points=outline, body=body, play=p.play, narrow_clearance=p.narrow_inscribed)
     res = MapResult(explored, truth, scores, start, scenario_name or scenario.name, time.perf_counter() - t_wall)
     res.truth_name = world.name
     return res
