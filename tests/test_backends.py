@@ -139,6 +139,7 @@ def test_remote_worker_drives_on_the_drivers_own_map(tmp_path, scheduler, monkey
     maps.mkdir(parents=True)
     shutil.copy(REPO_ROOT / "scenarios/maps/cafe.yaml", maps)
     shutil.copy(REPO_ROOT / "scenarios/maps/cafe.json", maps)
+    shutil.copy(REPO_ROOT / "scenarios/maps/cafe.points.npy", maps)  # shipped to the worker with the map
     head, body = (REPO_ROOT / "scenarios/maps/cafe.pgm").read_bytes().split(b"\n255\n", 1)
     w, h = map(int, head.split(b"\n")[-1].split())
     img = np.frombuffer(body, np.uint8).reshape(h, w).copy()

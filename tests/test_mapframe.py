@@ -57,3 +57,22 @@ def test_a_broken_registration_file_is_bad_input(tmp_path):
     assert "Traceback" not in res.output
     res = cli("validate", f)
     assert res.exit_code == 2 and "mine.json" in res.output, res.output
+
+
+def test_the_shipped_map_brings_its_surface_points_and_a_broken_file_is_bad_input(tmp_path):
+    from waiter_cli.campaigns.navigation.maps import load_nav_map
+    from waiter_cli.config.resolve import load_world
+
+    nav = load_nav_map("", load_world("cafe"))
+    assert nav.surface is not None and nav.surface.shape[1] == 2 and len(nav.surface) > 1000
+    # the points lie on the map's walls: most within a cell of an occupied cell
+    occ = nav.grid.data[tuple(nav.grid.world_to_cell(nav.surface).T)] >= 65
+    assert occ.mean() > 0.8
+    for ext in ("yaml", "pgm", "json"):
+        shutil.copy(MAPS / f"cafe.{ext}", tmp_path / f"mine.{ext}")
+    np.save(tmp_path / "mine.points.npy", np.zeros((4, 3)))
+    f = tmp_path / "nav.yaml"
+    f.write_text(f"name: nav\nkind: navigation\nscenario: nav_cafe\ntrials: 1\nseed: 1\n"
+                 f"params:\n  map: {tmp_path / 'mine.yaml'}\n")
+    res = run(f, "--out", tmp_path / "out")
+    assert res.exit_code == 2 and "mine.points.npy" in res.output.strip().splitlines()[-1], res.output

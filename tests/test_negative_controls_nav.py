@@ -11,6 +11,7 @@ import math
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from helpers import run
@@ -34,6 +35,7 @@ def _shifted_map(folder: Path, dx: float) -> Path:
     ox = float(m.group(1)) + dx
     out = folder / "cafe_shifted.yaml"
     (folder / "cafe_shifted.json").write_text((src / "cafe.json").read_text())  # the registration believed
+    np.save(folder / "cafe_shifted.points.npy", np.load(src / "cafe.points.npy") + np.float32([dx, 0.0]))  # all of it
     out.write_text(text.replace(m.group(0), f"origin: [{ox}, {m.group(2)}, {m.group(3)}]")
                    .replace("image: cafe.pgm", f"image: {src / 'cafe.pgm'}"))
     return out

@@ -256,6 +256,7 @@ def map_cmd(world: str = typer.Argument(..., help="world name or file (e.g. cafe
     reachable space was left unexplored."""
     import json
 
+    import numpy as np
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -294,6 +295,8 @@ def map_cmd(world: str = typer.Argument(..., help="world name or file (e.g. cafe
     plot_map(res, png)
     summary = res.summary()
     js.write_text(json.dumps(summary, indent=2) + "\n")
+    pts = out / f"{w.name}.points.npy"  # the surface points (map frame): the navigator's fine ICP reference
+    np.save(pts, np.asarray(res.explored.points, dtype=np.float32).reshape(-1, 2))
     e, f1, reg = res.explored, summary["f1"], summary["registration"]
     typer.echo(f"map {w.name} from scenario {name} (start {res.start[0]:.2f}, {res.start[1]:.2f}, "
                f"{res.start[2]:.3f}): {res.grid.width} x {res.grid.height} cells at {res.grid.resolution} m in the "
@@ -315,7 +318,7 @@ def map_cmd(world: str = typer.Argument(..., help="world name or file (e.g. cafe
     for f in summary["exploration"]["unreachable_frontiers"]:
         typer.echo(f"unreachable frontier at world ({f['world_x']:.2f}, {f['world_y']:.2f}) / map ({f['x']:.2f}, "
                    f"{f['y']:.2f}), {f['size_m']:.2f} m long")
-    typer.echo(f"wrote {pgm}, {yml}, {png}, {js}")
+    typer.echo(f"wrote {pgm}, {yml}, {png}, {js}, {pts}")
     if not res.complete:
         left = summary["exploration"]["reachable_frontiers_left"]
         typer.echo(f"incomplete: {len(left)} reachable frontier(s) left, coverage {100 * res.coverage:.1f} % of the "

@@ -43,7 +43,7 @@ def _navigate(leaf: SkillLeaf, goal, belief, held=()):
         nav = nav.model_copy(update={"ptu_pan": t.p.look_up.pan, "ptu_tilt": t.p.look_up.tilt,
                                      "drive_timestep": c.drive_timestep, "solver_iterations": c.solver_iterations})
     frame = t.map_frame or MapFrame()  # the world's poses (tables, the belief) placed on the map by its drawing
-    res = Navigator(t.sim, t.grid, nav, rngs, frame.to_map(belief, "content"), held=held).go_to(
+    res = Navigator(t.sim, t.grid, nav, rngs, frame.to_map(belief, "content"), held=held, surface=t.map_surface).go_to(
         frame.to_map(goal, "content"))
     t.nav_events += [(round(t.clock + s, 2), leaf.name, what) for s, what in res.events]
     t.phase("drive", res.sim_s)

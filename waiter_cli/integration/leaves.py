@@ -34,6 +34,7 @@ class Trial:
     pipeline: Any        # PerceptionParams
     log: Any = None      # ArmLog of pick and place
     map_frame: Any = None  # MapFrame: the map's registration (None: the map is in the world frame)
+    map_surface: Any = None  # the map's surface points for the navigator's fine ICP (None: its cells)
     clock: float = 0.0   # simulated seconds so far
     metrics: dict = field(default_factory=dict)
     phases: list = field(default_factory=list)   # (name, t0, t1) in trial time

@@ -12,7 +12,10 @@ One control cycle (``controller_hz``, 10 Hz):
    (AMCL's gating); between updates the pose is the last filter estimate composed with
    the odometry since (AMCL's map->odom transform). Within ``refine_radius`` of the goal
    the pose is also refined by point-to-line ICP of the scan against the map (the final
-   approach needs centimetre accuracy that a 500-particle filter alone does not give);
+   approach needs centimetre accuracy that a 500-particle filter alone does not give): its
+   surface points if the map came with them (``surface``: ``waiter map``'s sub-cell
+   estimate of the walls, ``WORLD.points.npy``), else the centres of its occupied surface
+   cells, which put a wall up to half a cell (2.5 cm) off wherever it falls in the grid;
 3. costmaps: static layer (the map), a LiDAR obstacle layer (marked within 3.5 m, cleared
    by ray tracing within 3.65 m), a depth-camera layer (cloud points between ``cloud_min_z``
    and ``cloud_max_z``, i.e. above the floor up to the robot's height, so table tops count;
@@ -83,7 +86,8 @@ def _ramp(cur: float, target: float, step: float) -> float:
 
 
 class Navigator(SensingMixin, RecoveryMixin):
-    def __init__(self, sim, grid: OccupancyGrid, params: NavParams, rngs: dict, start_guess, held=()):
+    def __init__(self, sim, grid: OccupancyGrid, params: NavParams, rngs: dict, start_guess, held=(),
+                 surface=None):
         """``sim``: a SimWorld; ``rngs``: generators for 'lidar', 'camera', 'odometry', 'pf';
         ``start_guess``: the pose the filter is initialised at (the scenario's start pose);
         ``held``: bodies the robot carries (names in ``sim.bodies`` or body ids, e.g. ("tray",)):
@@ -116,7 +120,7 @@ class Navigator(SensingMixin, RecoveryMixin):
                                         cost_scaling=params.cost_scaling)
         self.lidar_layer = Costmap.empty(self.static.shape, grid.resolution, self.static.origin)
         self.cam_layer = np.zeros(self.static.shape, dtype=bool)
-        self.ref = ScanReference(surface_points(grid))
+        self.ref = ScanReference(surface_points(grid) if surface is None or not len(surface) else surface)
         self.dwa = DWAPlanner(params.dwa())
         self.self_filter = pad_polygon(PHOEBE_FOOTPRINT, 0.08)
         self.t = 0.0

@@ -107,7 +107,8 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
     with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, world, ctx.rng("placement"))
         scene = PlanningScene(world, obstacles=(scen.tray.table,))
-        trial = Trial(ctx, p, conf, sim, scene, nav_map.grid, pipe, log=ArmLog(), map_frame=nav_map.frame)
+        trial = Trial(ctx, p, conf, sim, scene, nav_map.grid, pipe, log=ArmLog(), map_frame=nav_map.frame,
+                      map_surface=nav_map.surface)
         try:
             st = scen.robot.start  # where the robot believes it starts (no localisation before the first drive)
             root = build(trial, conf.go_to_tray_table, (st.x, st.y, st.yaw))

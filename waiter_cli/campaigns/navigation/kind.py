@@ -73,7 +73,7 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams,
     with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, world, ctx.rng("placement"))
         rngs = {k: ctx.rng(k) for k in ("lidar", "camera", "odometry", "pf")}
-        nav = Navigator(sim, nav_map.grid, settings, rngs, start_guess)
+        nav = Navigator(sim, nav_map.grid, settings, rngs, start_guess, surface=nav_map.surface)
         res = nav.go_to((goal.x, goal.y, goal.yaw))
         truth = sim.robot.base_pose()  # ground truth (world), for scoring only
         start = sim.robot_start

@@ -18,6 +18,26 @@ from typing import Any
 class NavMap:
     grid: Any   # OccupancyGrid, map frame
     frame: Any  # MapFrame: where the map frame lies in the world
+    surface: Any = None  # (N, 2) the mapper's surface points (map frame) for the fine ICP, or None
+
+
+def surface_path(yaml_path: Path) -> Path:
+    """``WORLD.points.npy`` beside ``WORLD.yaml``: the surface points ``waiter map`` wrote."""
+    return Path(yaml_path).with_suffix(".points.npy")
+
+
+def _surface(path: Path | None):
+    import numpy as np
+
+    if path is None or not Path(path).is_file():
+        return None
+    try:
+        pts = np.load(path, allow_pickle=False)
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"{path}: not a surface point file written by 'waiter map' ({exc})") from None
+    if pts.ndim != 2 or pts.shape[1] != 2 or not np.isfinite(pts).all():
+        raise ValueError(f"{path}: expected an (N, 2) array of finite map-frame points, got shape {pts.shape}")
+    return pts.astype(float)
 
 
 def registration_path(yaml_path: Path) -> Path:
@@ -32,14 +52,14 @@ def _mapped(world_name: str) -> NavMap:
     from waiter_cli.navigation.mapping import build_map
 
     res = build_map(load_world(world_name))
-    return NavMap(res.grid, MapFrame.from_summary(res.scores))
+    return NavMap(res.grid, MapFrame.from_summary(res.scores), res.explored.points)
 
 
-def _from_files(yaml_path: Path, json_path: Path | None) -> NavMap:
+def _from_files(yaml_path: Path, json_path: Path | None, points_path: Path | None) -> NavMap:
     from waiter_cli.navigation.mapframe import MapFrame
     from waiter_cli.navigation.mapio import load_map
 
-    return NavMap(load_map(yaml_path), MapFrame.load(json_path))
+    return NavMap(load_map(yaml_path), MapFrame.load(json_path), _surface(points_path))
 
 
 def load_nav_map(ref: str, world) -> NavMap:
@@ -56,16 +76,19 @@ def load_nav_map(ref: str, world) -> NavMap:
         path = shipped.get(f"map/{name}")
         if path is None:
             return _mapped(world.name)
-        return _load_shipped(path, shipped, shipped.get(f"map/{Path(name).stem}.json"))
+        stem = Path(name).stem
+        return _load_shipped(path, shipped, shipped.get(f"map/{stem}.json"), shipped.get(f"map/{stem}.points.npy"))
     if ref:
-        return _from_files(Path(ref), registration_path(Path(ref)))
+        return _from_files(Path(ref), registration_path(Path(ref)), surface_path(Path(ref)))
     for d in data_dirs("scenarios/maps"):
-        if (d / f"{world.name}.yaml").is_file():
-            return _from_files(d / f"{world.name}.yaml", registration_path(d / f"{world.name}.yaml"))
+        y = d / f"{world.name}.yaml"
+        if y.is_file():
+            return _from_files(y, registration_path(y), surface_path(y))
     return _mapped(world.name)
 
 
-def _load_shipped(yaml_path: Path, shipped: dict[str, Path], json_path: Path | None) -> NavMap:
+def _load_shipped(yaml_path: Path, shipped: dict[str, Path], json_path: Path | None,
+                  points_path: Path | None) -> NavMap:
     """Load a shipped map YAML whose image was shipped beside it under ``map/NAME``."""
     from waiter_cli.navigation.mapio import map_image_path
 
@@ -75,7 +98,7 @@ def _load_shipped(yaml_path: Path, shipped: dict[str, Path], json_path: Path | N
         yaml_path, tmp = image.parent / f"_{yaml_path.name}", image.parent / f"_{yaml_path.name}.{os.getpid()}"
         tmp.write_text(text)
         os.replace(tmp, yaml_path)
-    return _from_files(yaml_path, json_path)
+    return _from_files(yaml_path, json_path, points_path)
 
 
 def map_files(ref: str, world) -> dict[str, Path]:
@@ -110,4 +133,11 @@ def map_files(ref: str, world) -> dict[str, Path]:
         except ValueError as exc:
             raise ValueError(f"map: {exc}") from None
         out[f"map/{reg.name}"] = reg
+    pts = surface_path(path)
+    if is_file(pts):
+        try:
+            _surface(pts)
+        except ValueError as exc:
+            raise ValueError(f"map: {exc}") from None
+        out[f"map/{pts.name}"] = pts
     return out
