@@ -126,3 +126,45 @@ params:
     assert 0.05 <= row["lift_height_m"] <= 0.08
     carry = np.isin(arts["stage"], ["lift", "hold", "place"])
     assert np.max(arts["tilt"][carry]) <= 3.0
+
+
+def _gripper_rig(client):
+    """Phoebe on a fixed base and an Executor over it (no tray, no table)."""
+    from types import SimpleNamespace
+
+    from waiter_cli.sim.arm_exec import Executor
+    from waiter_cli.sim.robot import Phoebe
+
+    robot = Phoebe.load(client, fixed_base=True)
+    sim = SimpleNamespace(client=client, robot=robot, time_step=1.0 / 240.0, bodies={},
+                          scenario=SimpleNamespace(tray=None), tray_pose=lambda: np.eye(4))
+    ex = Executor(sim)
+    ex.prepare_grippers()
+    return robot, ex
+
+
+def test_coupled_fingers_stay_symmetric_and_pinch_a_centred_bar_evenly():
+    """The finger coupling (finger2 = -finger1): symmetric in free air under gravity (the old
+    JOINT_GEAR + two motors settled 1.4 mm off), and a 10 mm bar centred between the jaws is
+    pinched by both fingers with about equal forces."""
+    import pybullet as p
+
+    with open_client() as client:
+        robot, ex = _gripper_rig(client)
+        ex.grippers(False, 20.0, 0.5, "open")
+        for side in ("right", "left"):
+            f1, f2 = ex.finger_links[side]
+            q1, q2 = (s[0] for s in p.getJointStates(robot.body, [f1, f2], physicsClientId=client))
+            assert abs(q1 + 0.010) < 3e-4 and abs(q1 + q2) < 2e-4, (side, q1, q2)
+        # a fixed 10 mm bar at the jaws' centre (finger origins' midpoint, URDF) of the right gripper
+        wrist = p.getLinkState(robot.body, robot.links["right_arm_wrist_roll_link"], physicsClientId=client)
+        R = np.array(p.getMatrixFromQuaternion(wrist[5])).reshape(3, 3)
+        centre = np.array(wrist[4]) + R @ np.array([-0.001755, 0.00485, 0.077225])
+        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.005, 0.0025, 0.015], physicsClientId=client)
+        bar = p.createMultiBody(0.0, shape, -1, centre.tolist(), wrist[5], physicsClientId=client)
+        ex.grippers(True, 20.0, 0.6, "close")
+        f1, f2 = ex.finger_links["right"]
+        q1, q2 = (s[0] for s in p.getJointStates(robot.body, [f1, f2], physicsClientId=client))
+        forces = [sum(cp[9] for cp in p.getContactPoints(robot.body, bar, link, physicsClientId=client)) for link in (f1, f2)]
+        assert abs(q1 + q2) < 3e-4, (q1, q2)
+        assert min(forces) > 5.0 and abs(forces[0] - forces[1]) < 0.15 * max(forces), forces

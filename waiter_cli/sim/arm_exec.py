@@ -8,12 +8,29 @@ Grasp model: friction and contact only, no constraint to the tray ever. The fing
 position motors with a force limit (``GRIPPER_FORCE`` N); the tray is carried by the contact
 forces of the closed fingers on its handles (tray1: the tab rests on the lower finger and is
 pinched from above; tray2: the bar is pinched sideways, mu 1.5 x 1), so a grasp can slip,
-tilt or drop the tray exactly as far as the contact solver lets it. Two gripper details
-are added at run time (``prepare_grippers``), both mechanical facts of the Cyton gripper:
-the two fingers are coupled (one servo; the URDF's mimic, which PyBullet ignores, becomes a
-gear constraint finger2 = -finger1 between the robot's own links), and the rubber finger
-pads get torsional ("spinning") friction of a finite contact patch (mu x ~3 mm), without
-which a point-contact pinch cannot resist any torque about the closing axis.
+tilt or drop the tray exactly as far as the contact solver lets it. Gripper details added at
+run time (``prepare_grippers``), mechanical facts of the Cyton gripper and of its simulation:
+
+* the two fingers are coupled (one servo; the URDF's mimic, which PyBullet ignores): a
+  linkage force on the common mode q1 + q2 (``LINKAGE_STIFFNESS``/``LINKAGE_DAMPING``,
+  applied every step as joint forces) keeps finger2 = -finger1, so the jaws centre on the
+  handle. Not a ``JOINT_GEAR`` constraint: with both finger motors it is redundant (three
+  rows on two joints) and its position correction fights the motors (1.4 mm common-mode
+  offset and 2.9 N opposing motor forces with nothing in the gripper, under gravity); on a
+  bar held by the other arm too it squeezed tray2 with ~3 N per side, and with the solver
+  converged better (below) it held the jaws so rigidly that one finger never reached an
+  off-centre bar (3 of 3 tray2 trials failed ``grasp``);
+* the rubber finger pads get torsional ("spinning") friction of a finite contact patch
+  (mu x ~3 mm), without which a point-contact pinch cannot resist any torque about the
+  closing axis;
+* while the tray is held (close .. release) the physics runs at ``HOLD_SOLVER_ITERATIONS``
+  (restored after every step, so stepping elsewhere, e.g. a navigator's, is unchanged):
+  tray2's bar is held 4 cm before its centre, so the fingers carry ~0.09 N m of gravity
+  torque about the closing axis, mostly on torsional friction (the loaded contact points of
+  the two fingers face each other), and at the client's 50 iterations the solver's residual
+  lets the tray turn in the closed fingers, unsaturated friction and all (measured 0.85 /
+  0.45 / 0.19 deg/s at 50 / 100 / 300 iterations, same trial; grip force, contact
+  stiffness, friction anchors and pad torsional friction x 2.7 changed it little).
 """
 
 from __future__ import annotations
@@ -25,6 +42,9 @@ import numpy as np
 import pybullet as p
 
 SIDES = ("right", "left")
+LINKAGE_STIFFNESS = 1000.0  # N/m on q1 + q2: 1 N per mm of common-mode offset (jaws off-centre)
+LINKAGE_DAMPING = 2.0       # N s/m (the common mode of two 0.02 kg fingers: explicit, stable at 1/240 s)
+HOLD_SOLVER_ITERATIONS = 150
 
 
 def tilt_deg(T: np.ndarray) -> float:
@@ -68,17 +88,31 @@ class Executor:
             self.use_table(sim.scenario.tray.table)
         self.finger_links = {s: (self.robot.links[f"{s}_arm_gripper_finger1_link"],
                                  self.robot.links[f"{s}_arm_gripper_finger2_link"]) for s in SIDES}
+        self.couple = False        # prepare_grippers
+        self.hold_iterations = 0
+        self.holding = False       # between a close and the next open (grippers)
 
-    def prepare_grippers(self, spinning_friction: float = 0.0045, couple: bool = True) -> None:
+    def prepare_grippers(self, spinning_friction: float = 0.0045, couple: bool = True,
+                         hold_iterations: int = HOLD_SOLVER_ITERATIONS) -> None:
+        """Pad torsional friction, the finger coupling (``couple``) and the solver
+        iterations while the tray is held (``hold_iterations``; 0: the client's own)."""
+        b = self.robot.body
+        for s in SIDES:
+            for link in self.finger_links[s]:
+                p.changeDynamics(b, link, spinningFriction=spinning_friction, physicsClientId=self.client)
+        self.couple = couple
+        self.hold_iterations = int(hold_iterations)
+
+    def linkage_forces(self) -> None:
+        """The coupling's joint forces for the next step: -k (q1 + q2) - c (q1' + q2') on both
+        fingers (the common mode; the closing mode is the finger motors')."""
         b = self.robot.body
         for s in SIDES:
             f1, f2 = self.finger_links[s]
+            (q1, v1, *_), (q2, v2, *_) = p.getJointStates(b, [f1, f2], physicsClientId=self.client)
+            fc = -LINKAGE_STIFFNESS * (q1 + q2) - LINKAGE_DAMPING * (v1 + v2)
             for link in (f1, f2):
-                p.changeDynamics(b, link, spinningFriction=spinning_friction, physicsClientId=self.client)
-            if couple:
-                c = p.createConstraint(b, f1, b, f2, p.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
-                                       physicsClientId=self.client)
-                p.changeConstraint(c, gearRatio=1.0, maxForce=200.0, erp=0.2, physicsClientId=self.client)
+                p.setJointMotorControl2(b, link, p.TORQUE_CONTROL, force=fc, physicsClientId=self.client)
 
     def use_table(self, name: str) -> None:
         """Count contacts with the table ``name`` (the one the tray is taken from or put on)."""
@@ -97,14 +131,24 @@ class Executor:
         m.z.append(float(T[2, 3]))
 
     def step(self, stage: str, n: int = 1, probe=None) -> None:
-        for _ in range(n):
-            p.stepSimulation(physicsClientId=self.client)
-            self.time += self.dt
-            self._k += 1
-            if self._k % self.every == 0:
-                self._sample(stage)
-                if probe is not None:
-                    probe()
+        saved = None
+        if self.holding and self.hold_iterations:
+            saved = p.getPhysicsEngineParameters(physicsClientId=self.client)["numSolverIterations"]
+            p.setPhysicsEngineParameter(numSolverIterations=self.hold_iterations, physicsClientId=self.client)
+        try:
+            for _ in range(n):
+                if self.couple:
+                    self.linkage_forces()
+                p.stepSimulation(physicsClientId=self.client)
+                self.time += self.dt
+                self._k += 1
+                if self._k % self.every == 0:
+                    self._sample(stage)
+                    if probe is not None:
+                        probe()
+        finally:
+            if saved is not None:
+                p.setPhysicsEngineParameter(numSolverIterations=int(saved), physicsClientId=self.client)
 
     def wait(self, seconds: float, stage: str, probe=None) -> None:
         self.step(stage, int(round(seconds / self.dt)), probe)
@@ -129,6 +173,7 @@ class Executor:
     def grippers(self, close: bool, force: float, seconds: float, stage: str) -> None:
         for s in SIDES:
             (self.robot.close_gripper if close else self.robot.open_gripper)(s, force)
+        self.holding = close
         self.wait(seconds, stage)
 
     # ------------------------------------------------------------------ contacts
