@@ -6,8 +6,12 @@
   on the plate (z 0.01..0.06). Friction mu 1. One rigid body: a frame root link + a fixed body link of compound boxes.
   Handles: flat tabs 0.10 x 0.01 x 0.01 from x 0.172 to 0.272 (sticking out of the short
   walls), tab centre height z 0.055 (tab z 0.05..0.06, top flush with the wall tops);
-  end lips 0.004 (x) x 0.03 (y) x 0.03 (z) at x +-0.27 (outer face 0.272), centred on the
-  tab height (z 0.04..0.07). Free tab length between wall (0.18) and lip (0.268).
+  one end lip, at the -x end only (the left handle seen from the robot facing the tray):
+  0.004 (x) x 0.01 (y) x 0.03 (z) at x -0.27 (outer face -0.272), hanging down from the tab
+  top (z 0.03..0.06): the shape Table 5's thesis rows imply (robot_models/trays.yaml,
+  docs/fidelity.md "Tray geometry"; until 2026-12-16 a 0.03 x 0.03 lip centred on the tab at
+  both ends). Free tab length between wall (0.18) and lip (0.268); the +x tab ends free at
+  0.272. The inertial block is kept (the lips' 6 cm3 are 0.4 % of the body's volume).
 -->
 <robot name="tray1">
   <material name="tray_colour"><color rgba="0.85 0.75 0.55 1"/></material>
@@ -48,12 +52,9 @@
     <!-- tab -x -->
     <visual><origin xyz="-0.222 0 0.055" rpy="0 0 0"/><geometry><box size="0.1 0.01 0.01"/></geometry><material name="tray_colour"/></visual>
     <collision><origin xyz="-0.222 0 0.055" rpy="0 0 0"/><geometry><box size="0.1 0.01 0.01"/></geometry></collision>
-    <!-- end lip +x -->
-    <visual><origin xyz="0.27 0 0.055" rpy="0 0 0"/><geometry><box size="0.004 0.03 0.03"/></geometry><material name="tray_colour"/></visual>
-    <collision><origin xyz="0.27 0 0.055" rpy="0 0 0"/><geometry><box size="0.004 0.03 0.03"/></geometry></collision>
-    <!-- end lip -x -->
-    <visual><origin xyz="-0.27 0 0.055" rpy="0 0 0"/><geometry><box size="0.004 0.03 0.03"/></geometry><material name="tray_colour"/></visual>
-    <collision><origin xyz="-0.27 0 0.055" rpy="0 0 0"/><geometry><box size="0.004 0.03 0.03"/></geometry></collision>
+    <!-- end lip -x only (10 mm wide, hanging from the tab top down to z 0.03) -->
+    <visual><origin xyz="-0.27 0 0.045" rpy="0 0 0"/><geometry><box size="0.004 0.01 0.03"/></geometry><material name="tray_colour"/></visual>
+    <collision><origin xyz="-0.27 0 0.045" rpy="0 0 0"/><geometry><box size="0.004 0.01 0.03"/></geometry></collision>
     <contact>
       <lateral_friction value="1.0"/>
     </contact>

@@ -27,23 +27,20 @@
 #   grasp_minus_handle (implicit) = grasp - handles: constant offset a pick can apply to
 #                 a detected handle point.
 #
-# Tray1's end lips, against the thesis (docs/fidelity.md, "Tray geometry"; issue 15).
-# tray1.urdf has a 4 x 30 x 30 mm lip (x, y, z) centred on the tab (z 0.04..0.07) at BOTH
-# ends, from the reference's "end lip 0.03 high at x +-0.27". Table 5's thesis rows (the
-# thesis's outermost-point rule on a 1 cm voxel grid) say otherwise:
+# Tray1's end lip, against the thesis (docs/fidelity.md, "Tray geometry"; issue 15).
+# Until 2026-12-16 tray1.urdf had a 4 x 30 x 30 mm lip (x, y, z) centred on the tab (z
+# 0.04..0.07) at BOTH ends, from the reference's "end lip 0.03 high at x +-0.27". Table 5's
+# thesis rows (the thesis's outermost-point rule on a 1 cm voxel grid) say otherwise:
 #   - left handle: computed z never above the handle, 1 to 27 mm below it in ~10 mm steps
 #     (the voxel rows of a face ~30 mm tall hanging DOWN from the tab), x constant
 #     (+4.8 mm, sd 0.1 mm: the face is at most ~1 cm wide in the tray's y, not 30 mm);
 #   - right handle: z within +-1.6 mm, 4 mm outward in y: no lip face at that end.
-# Measured with the thesis profile under cafe_thesis (30 trials): this URDF gives left
-# 16.8 / right 18.1 mm mean 3D error (x sd 11-12 mm, z about -16..+16 mm on both sides)
-# where the thesis had 18.3 / 4.9; a scratch tray (not shipped) with one lip at the -x end
-# (the robot's left), 10 mm wide, z 0.03..0.06, gives 11.8 / 6.3 mm: the thesis's pattern
-# (left low in z, right within the slack), the right handle and the pass rate
-# indistinguishable from the thesis at 95 %, the left still a little smaller (p = 0.04).
-# The evidence supports that
-# change (one lip, narrow, hanging down); it is NOT made here because Table 6 depends on
-# this geometry -- a decision for the manipulation work.
+# With the symmetric lips the thesis profile under cafe_thesis gave left 16.8 / right 18.1 mm
+# mean 3D error (30 trials) where the thesis had 18.3 / 4.9. tray1.urdf now has ONE lip, at
+# the -x end (the robot's left), 4 x 10 x 30 mm hanging from the tab top (z 0.03..0.06): the
+# thesis profile gives left 11.1 / right 6.3 mm (max 23.1 / 9.6; thesis max 27.1 / 8.1), the
+# thesis's pattern (left low in z, right within the gripper's slack). The +x handle point
+# (0.272) is now the tab's free end instead of the lip's outer face, at the same place.
 tray1:
   urdf: tray1.urdf
   mass: 0.33
