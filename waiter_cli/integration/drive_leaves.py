@@ -151,9 +151,12 @@ class MoveBack(SkillLeaf):
 
 
 class GoToTable(SkillLeaf):
-    """Carry the tray to the stance at ``params.place.table`` (the target: the top's centre)."""
+    """Carry the tray to the stance at ``params.place.table`` (the target: the top's centre);
+    at the pre-stance (default tree) look at the table's surface (blackboard ``surface``: its
+    height in the base frame, or the Failure), then dock."""
 
-    keys = (("base_belief", Access.WRITE), ("picked", Access.READ), ("place_target", Access.WRITE))
+    keys = (("base_belief", Access.WRITE), ("picked", Access.READ), ("place_target", Access.WRITE),
+            ("surface", Access.WRITE))
 
     def act(self):
         t = self.trial
@@ -180,6 +183,10 @@ class GoToTable(SkillLeaf):
         fail = carry_failure(t)
         if fail is not None:
             return fail
+        if t.p.tree.perceive_surface:  # the top while the held tray is still short of it (see .surface)
+            from .surface import perceive_surface
+
+            self.bb.surface = perceive_surface(t, table, est, self.bb.picked, where=" from the pre-stance")
         t.carry.skip = (table,)  # the tray goes over the table top now
         belief, fail = _straight(self, est, held=("tray",), speed=t.p.carry.dock_speed, distance=t.p.carry.back_m)
         self.bb.base_belief = belief

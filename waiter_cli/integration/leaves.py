@@ -142,7 +142,7 @@ class AlignBase(SkillLeaf):
     """The align skill (``manipulation.skills.align``): drive to the stance from which both
     grasps are reachable, re-perceive the handles; then the planning scene at the believed pose."""
 
-    keys = (("handles", Access.WRITE), ("base_belief", Access.WRITE))
+    keys = (("handles", Access.WRITE), ("base_belief", Access.WRITE), ("q_seed", Access.WRITE))
 
     def act(self):
         try:
@@ -176,13 +176,17 @@ class AlignBase(SkillLeaf):
         t.scene.set_base_pose(*res.base_belief)
         self.bb.base_belief = tuple(res.base_belief)
         self.bb.handles = (np.asarray(res.right, float), np.asarray(res.left, float))
+        self.bb.q_seed = res.q_seed  # the stance's checked right-arm pre-grasp: the pick tries it first
         return f"aligned ({m.get('align_drives', 0)} drive(s)), handles re-perceived"
 
 
 class PickTray(SkillLeaf):
-    """The pick skill with the perceived (or re-perceived) handle points."""
+    """The pick skill with the perceived (or re-perceived) handle points; after AlignBase its
+    IK first continues the stance search's pre-grasp solution (``Aligned.q_seed``), the one
+    whose whole sequence the stance was chosen for, as the manipulation campaign does."""
 
-    keys = (("handles", Access.READ), ("picked", Access.WRITE), ("base_belief", Access.READ))
+    keys = (("handles", Access.READ), ("picked", Access.WRITE), ("base_belief", Access.READ),
+            ("q_seed", Access.READ))
 
     def act(self):
         from waiter_cli.manipulation.skills import pick
@@ -192,7 +196,7 @@ class PickTray(SkillLeaf):
         t.scene.set_base_pose(*self.bb.base_belief)
         t0 = t.clock
         n0 = len(t.log.monitor.t)
-        res = pick(t.sim, t.scene, t.p.manipulation, t.ctx.rng("ik"), right, left, t.log)
+        res = pick(t.sim, t.scene, t.p.manipulation, t.ctx.rng("ik"), right, left, t.log, self.bb.q_seed)
         _copy_arm_samples(t, n0, t0, "pick")
         t.phase("pick", float(t.log.metrics.get("sim_time_s", 0.0)))
         if failed(res):
@@ -212,10 +216,12 @@ def _copy_arm_samples(t: Trial, n0: int, t0: float, phase: str, ex_t0: float = 0
 
 
 class PlaceTray(SkillLeaf):
-    """Find the target table's surface in the depth cloud (default tree), then the place
-    skill on it from the believed base pose; then score the place against the truth."""
+    """The target table's surface found in the depth cloud (default tree: GoToTable's look
+    from the pre-stance, else a look from here), then the place skill on it from the believed
+    base pose; then score the place against the truth."""
 
-    keys = (("picked", Access.READ), ("base_belief", Access.READ), ("place_target", Access.READ))
+    keys = (("picked", Access.READ), ("base_belief", Access.READ), ("place_target", Access.READ),
+            ("surface", Access.READ))
 
     def act(self):
         from waiter_cli.manipulation.skills import place
@@ -226,9 +232,15 @@ class PlaceTray(SkillLeaf):
         table = t.p.place.table
         surface_z = None  # the thesis's tree: the table's height from the map
         if t.p.tree.perceive_surface:
-            surface_z = perceive_surface(t, table, self.bb.base_belief, self.bb.picked)
-            if failed(surface_z):
-                return surface_z
+            surface_z = self.bb.surface  # GoToTable's look from the pre-stance
+            t.metrics["surface_seen_from"] = "pre-stance"
+            if surface_z is None or failed(surface_z):  # none: look from here (the tray may hide the top)
+                first = surface_z
+                surface_z = perceive_surface(t, table, self.bb.base_belief, self.bb.picked, "surface2",
+                                             " from the stance")
+                t.metrics["surface_seen_from"] = "stance"
+                if failed(surface_z):  # both looks' reasons
+                    return surface_z if first is None else Failure("surface", f"{first.reason}; {surface_z.reason}")
         t.scene.set_base_pose(*self.bb.base_belief)
         picked = self.bb.picked
         ex_t0 = picked.run.ex.time

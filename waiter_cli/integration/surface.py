@@ -1,4 +1,4 @@
-"""PlaceTray's look at the target table: its surface as a plane in the depth cloud.
+"""The look at the target table: its surface as a plane in the depth cloud.
 
 The PTU points at the table (``params.place.look``), one depth frame is taken and expressed
 in the base frame by the robot's kinematics; the points over the table's outline from the
@@ -8,6 +8,13 @@ map within ``surface_tolerance_m`` (else ``Failure("surface", ...)``: a table th
 the map says is refused before the arms move); the place then lowers the tray onto the height
 found (``manipulation.skills.place(..., surface_z)``, a guarded lowering that stops when the
 table carries the tray). The height found is the row's ``surface_err_mm``.
+
+Where: GoToTable looks from the pre-stance ``carry.back_m`` short of the table, before the
+straight docking brings the held tray over the top (at the final stance the tray hides
+nearly all of a small top from the camera: measured, 0 points over it in some trials); the
+height is in the base frame, which the straight docking only moves in the plane, so the
+belief carries it unchanged to PlaceTray (odometry holds the heading). PlaceTray looks again
+from the final stance only if that first look found nothing.
 """
 
 from __future__ import annotations
@@ -19,7 +26,8 @@ import numpy as np
 from waiter_cli.skills import Failure
 
 
-def perceive_surface(t, table: str, belief, picked):
+def perceive_surface(t, table: str, belief, picked, stream: str = "surface", where: str = ""):
+    """The surface height (base frame, m) or a Failure; ``where``: the stance, for the message."""
     from waiter_cli.kinematics.phoebe import shared_kinematics
     from waiter_cli.perception.params import PlaneParams
     from waiter_cli.perception.stages import ransac_plane
@@ -34,7 +42,7 @@ def perceive_surface(t, table: str, belief, picked):
     sim.step_seconds(p.ptu_settle_s)
     t.phase("look", p.ptu_settle_s)
     cam = DepthCamera(sim.client, sim.scenario.sensors.camera)
-    frame = cam.capture(camera_pose_world(sim), t.ctx.rng("camera/surface"))
+    frame = cam.capture(camera_pose_world(sim), t.ctx.rng(f"camera/{stream}"))
     pts = to_frame(frame.points, shared_kinematics().camera_pose(*sim.robot.ptu_angles()))
     sim.robot.set_ptu(pan0, tilt0)
     # the table's outline from the map, in the base frame the robot believes
@@ -52,13 +60,14 @@ def perceive_surface(t, table: str, belief, picked):
     tray_bottom = float(picked.held.tray_in_base[2, 3] + p.manipulation.sequence.lift_m)  # as the pick believes
     cand = pts[inside & (pts[:, 2] > 0.2) & (pts[:, 2] < tray_bottom - 0.01)]
     plane = ransac_plane(cand, PlaneParams(iterations=200, threshold=0.004, max_tilt_deg=10.0, min_inliers=50),
-                         t.ctx.rng("ransac/surface")) if len(cand) >= 50 else None
+                         t.ctx.rng(f"ransac/{stream}")) if len(cand) >= 50 else None
+    t.metrics[f"{stream}_points"] = int(len(cand))
     if plane is None:
-        return Failure("surface", f"{table}'s surface not found in the depth cloud ({len(cand)} points over it)")
+        return Failure("surface", f"{table}'s surface not found in the depth cloud{where} ({len(cand)} points over it)")
     z = float(plane.centre[2])
     mapped = sim.world.surface_height(table)
     t.metrics["surface_err_mm"] = round(1000 * (z - mapped), 2)
     if abs(z - mapped) > p.place.surface_tolerance_m:
-        return Failure("surface", f"{table}'s surface seen at {z:.3f} m, the map says {mapped:.3f} m")
+        return Failure("surface", f"{table}'s surface seen at {z:.3f} m{where}, the map says {mapped:.3f} m")
     return z
 

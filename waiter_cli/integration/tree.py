@@ -7,8 +7,10 @@ The thesis's tree (``original_setup.md``)::
 
 waiter's default tree is the same with AlignBase (drive to the stance from which both
 grasps are reachable, then re-perceive the handles) between DetectHandles and PickTray
-(``tree.align``) and a PlaceTray that looks at the table's surface first
-(``tree.perceive_surface``). The configuration ``from the cafe`` puts GoToTrayTable first.
+(``tree.align``; PickTray's IK first continues the stance's solution) and the place
+table's surface found in the depth cloud (``tree.perceive_surface``: GoToTable looks from
+the pre-stance before docking, PlaceTray lowers onto that height). The configuration
+``from the cafe`` puts GoToTrayTable first.
 """
 
 from __future__ import annotations
@@ -43,6 +45,9 @@ def build(trial: Trial, go_to_tray_table: bool, base_belief) -> py_trees.behavio
     py_trees.blackboard.Blackboard.clear()
     root = py_trees.composites.Sequence("ServeTray", memory=True, children=leaves(trial, go_to_tray_table))
     writer = root.attach_blackboard_client(name="start")
-    writer.register_key(key="base_belief", access=py_trees.common.Access.WRITE)
+    for key in ("base_belief", "q_seed", "surface"):
+        writer.register_key(key=key, access=py_trees.common.Access.WRITE)
     writer.base_belief = tuple(float(v) for v in base_belief)
+    writer.q_seed = None  # AlignBase's stance solution, when the tree aligns
+    writer.surface = None  # the place table's surface height, when GoToTable saw it
     return root

@@ -3,8 +3,10 @@ parameters (perception pipeline, pick/place, navigation while carrying).
 
 Profiles:
 * ``default`` -- waiter's tree: the thesis's, with AlignBase and a re-look between
-  DetectHandles and PickTray (``tree.align``: ``manipulation.skills.align``), and a
-  PlaceTray that first finds the target table's surface as a plane in the depth cloud.
+  DetectHandles and PickTray (``tree.align``: ``manipulation.skills.align``; the pick's IK
+  first continues the stance's checked solution), and the target table's surface found as a
+  plane in the depth cloud (GoToTable looks from the pre-stance, before the held tray is over
+  the top; PlaceTray lowers onto it).
   Waiter's perception (robust handle fit, 3 readings averaged) and pick (checked mirror,
   grasp turned with the tray). Carrying: MoveBack 0.25 m/s for 2 s, navigation at 0.35 m/s,
   0.6 rad/s with gentle accelerations (0.3 m/s^2, 0.6 rad/s^2).
