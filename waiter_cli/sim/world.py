@@ -134,10 +134,16 @@ class SimWorld:
     tray_model: TrayModel | None = None      # the tray's catalogue entry
     tray_start: tuple[float, float, float] | None = None   # placed pose with jitter (before settling)
     names: dict[int, str] = field(default_factory=dict)     # body id -> name (robot included)
+    # mechanisms that act at every physics step whoever steps (e.g. the gripper's finger
+    # linkage, ``arm_exec.Executor.prepare_grippers``): name -> callable run before each step
+    pre_step: dict = field(default_factory=dict)
 
     # ---------------------------------------------------------------- stepping
     def step(self, n: int = 1) -> None:
+        hooks = tuple(self.pre_step.values())
         for _ in range(int(n)):
+            for h in hooks:
+                h()
             p.stepSimulation(physicsClientId=self.client)
 
     def step_seconds(self, seconds: float) -> int:
