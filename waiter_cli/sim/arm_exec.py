@@ -104,10 +104,12 @@ class Executor:
         self.hold_iterations = int(hold_iterations)
         # the linkage is the gripper's mechanism, not the executor's: it acts in every step,
         # also while a navigator or a straight drive steps the carry (one entry per robot)
-        if couple:
-            self.sim.pre_step["finger_linkage"] = self.linkage_forces
-        else:
-            self.sim.pre_step.pop("finger_linkage", None)
+        hooks = getattr(self.sim, "pre_step", None)  # a SimWorld's; a bare rig has none
+        if hooks is not None:
+            if couple:
+                hooks["finger_linkage"] = self.linkage_forces
+            else:
+                hooks.pop("finger_linkage", None)
 
     def linkage_forces(self) -> None:
         """The coupling's joint forces for the next step: -k (q1 + q2) - c (q1' + q2') on both
