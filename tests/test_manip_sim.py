@@ -134,10 +134,12 @@ def _gripper_rig(client):
 
     from waiter_cli.sim.arm_exec import Executor
     from waiter_cli.sim.robot import Phoebe
+    from waiter_cli.sim.world import SimWorld
 
     robot = Phoebe.load(client, fixed_base=True)
-    sim = SimpleNamespace(client=client, robot=robot, time_step=1.0 / 240.0, bodies={},
-                          scenario=SimpleNamespace(tray=None), tray_pose=lambda: np.eye(4))
+    scenario = SimpleNamespace(tray=None, physics=SimpleNamespace(timestep=1.0 / 240.0))
+    sim = SimWorld(client, scenario, None, {}, robot, (0.0, 0.0, 0.0))
+    sim.tray_pose = lambda: np.eye(4)
     ex = Executor(sim)
     ex.prepare_grippers()
     return robot, ex

@@ -76,3 +76,10 @@ def test_the_shipped_map_brings_its_surface_points_and_a_broken_file_is_bad_inpu
                  f"params:\n  map: {tmp_path / 'mine.yaml'}\n")
     res = run(f, "--out", tmp_path / "out")
     assert res.exit_code == 2 and "mine.points.npy" in res.output.strip().splitlines()[-1], res.output
+
+
+def test_many_poses_go_onto_the_map_as_one_does():
+    f = MapFrame(frame=(2.0, 5.38, math.pi / 2), content=(2.0, 5.396, math.pi / 2), registered=True)
+    poses = np.array([(0.9, 2.7, 1.0), (2.0, 5.25, -3.0), (-1.0, 0.0, 3.1)])
+    assert np.allclose(f.poses_to_map(poses), [f.to_map(q) for q in poses])
+    assert f.poses_to_map(np.zeros((0, 3))).shape == (0, 3)

@@ -34,6 +34,16 @@ class Shape:
         out = np.maximum(local - self.half, 0.0)
         return np.hypot(out[:, 0], out[:, 1])
 
+    def boundary(self, n: int = 40) -> np.ndarray:
+        """Points along the outline, closed (the first repeated last), plan view (N, 2)."""
+        if self.radius > 0:
+            a = np.linspace(0.0, 2 * math.pi, n + 1)
+            return np.stack([self.x + self.radius * np.cos(a), self.y + self.radius * np.sin(a)], -1)
+        hx, hy = self.half
+        loc = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy], [-hx, -hy]])
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return np.stack([self.x + c * loc[:, 0] - s * loc[:, 1], self.y + s * loc[:, 0] + c * loc[:, 1]], -1)
+
     def edge_distance(self, u) -> float:
         """From the centre to the outline along the unit vector ``u`` (plan view)."""
         if self.radius > 0:

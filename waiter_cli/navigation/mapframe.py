@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .localisation import compose, relative
+from .localisation import compose, relative, wrap
 
 IDENTITY = (0.0, 0.0, 0.0)
 
@@ -73,6 +73,11 @@ class MapFrame:
         d = np.asarray(xy, float).reshape(-1, 2) - (x, y)
         c, s = math.cos(yaw), math.sin(yaw)
         return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], -1)
+
+    def poses_to_map(self, poses, via: str = "frame") -> np.ndarray:
+        """(N, 3) world poses in the map frame (``to_map`` for many)."""
+        q = np.asarray(poses, float).reshape(-1, 3)
+        return np.column_stack([self.points_to_map(q[:, :2], via), wrap(q[:, 2] - self._pick(via)[2])])
 
     def map_error_m(self, point_map) -> float:
         """How far the map's drawing puts ``point_map`` from where the map frame does (the

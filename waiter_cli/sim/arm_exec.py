@@ -88,7 +88,6 @@ class Executor:
             self.use_table(sim.scenario.tray.table)
         self.finger_links = {s: (self.robot.links[f"{s}_arm_gripper_finger1_link"],
                                  self.robot.links[f"{s}_arm_gripper_finger2_link"]) for s in SIDES}
-        self.couple = False        # prepare_grippers
         self.hold_iterations = 0
         self.holding = False       # between a close and the next open (grippers)
 
@@ -100,16 +99,14 @@ class Executor:
         for s in SIDES:
             for link in self.finger_links[s]:
                 p.changeDynamics(b, link, spinningFriction=spinning_friction, physicsClientId=self.client)
-        self.couple = couple
         self.hold_iterations = int(hold_iterations)
-        # the linkage is the gripper's mechanism, not the executor's: it acts in every step,
-        # also while a navigator or a straight drive steps the carry (one entry per robot)
-        hooks = getattr(self.sim, "pre_step", None)  # a SimWorld's; a bare rig has none
-        if hooks is not None:
-            if couple:
-                hooks["finger_linkage"] = self.linkage_forces
-            else:
-                hooks.pop("finger_linkage", None)
+        # the linkage is the gripper's mechanism, not the executor's: a SimWorld.pre_step hook,
+        # so it acts in every step, the executor's and a navigator's or straight drive's in the
+        # carry alike (one entry per robot)
+        if couple:
+            self.sim.pre_step["finger_linkage"] = self.linkage_forces
+        else:
+            self.sim.pre_step.pop("finger_linkage", None)
 
     def linkage_forces(self) -> None:
         """The coupling's joint forces for the next step: -k (q1 + q2) - c (q1' + q2') on both
@@ -145,9 +142,7 @@ class Executor:
             p.setPhysicsEngineParameter(numSolverIterations=self.hold_iterations, physicsClientId=self.client)
         try:
             for _ in range(n):
-                if self.couple:
-                    self.linkage_forces()
-                p.stepSimulation(physicsClientId=self.client)
+                self.sim.step(1)  # with the sim's per-step mechanisms (the finger linkage)
                 self.time += self.dt
                 self._k += 1
                 if self._k % self.every == 0:

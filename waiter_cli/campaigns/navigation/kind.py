@@ -106,11 +106,8 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams,
     m.update({k: round(v, 4) for k, v in res.timings.items()})
     arts = {}
     if artifacts:  # both in the map frame (the driven path is the truth through MapFrame.frame)
-        driven = np.asarray(res.driven, dtype=float).reshape(-1, 3)
-        if len(driven):
-            driven = np.array([frame.to_map(q) for q in driven])
         arts = {"planned": np.asarray(res.planned_path, dtype=np.float32),
-                "driven": driven.astype(np.float32)}
+                "driven": frame.poses_to_map(res.driven).astype(np.float32)}
     return m, res, arts
 
 

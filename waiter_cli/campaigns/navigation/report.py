@@ -163,18 +163,12 @@ def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Pa
         img[grid.data >= 65] = 0.0
         x0, y0, x1, y1 = grid.bounds
         ax.imshow(img, cmap="gray", origin="lower", extent=(x0, x1, y0, y1), vmin=0, vmax=1)
+    from waiter_cli.config.outlines import top_outline
+    from waiter_cli.config.world import Table
+
     for obj in world.objects:  # table tops are not in the LiDAR map: outline them (map frame, by the map frame's pose)
-        if getattr(obj, "shape", "") == "table":
-            tt = world.table_types[obj.type]
-            r, h = tt.top_size[0] / 2, tt.top_size[1] / 2
-            if tt.top == "round":
-                a = np.linspace(0, 2 * np.pi, 40)
-                pts = np.stack([obj.pose.x + r * np.cos(a), obj.pose.y + r * np.sin(a)], -1)
-            else:
-                c, s_ = np.cos(obj.pose.yaw), np.sin(obj.pose.yaw)
-                loc = np.array([[-r, -h], [r, -h], [r, h], [-r, h], [-r, -h]])
-                pts = np.stack([obj.pose.x + c * loc[:, 0] - s_ * loc[:, 1], obj.pose.y + s_ * loc[:, 0] + c * loc[:, 1]], -1)
-            ax.plot(*frame.points_to_map(pts).T, color="tab:brown", lw=0.6, ls=":")
+        if isinstance(obj, Table):
+            ax.plot(*frame.points_to_map(top_outline(world, obj.name).boundary()).T, color="tab:brown", lw=0.6, ls=":")
     cmap = plt.get_cmap("tab10")
     for r in rows:
         a = arts.get(r["trial"])
