@@ -81,3 +81,47 @@ def test_time_parameterisation_respects_limits():
     ee = [np.array([[0, 0, 0], [0.1, 0, 0], [0.2, 0, 0]], float)]
     slow = parameterise(q * 0.01, ee, v_lin=0.05)
     assert slow.duration >= 0.2 / 0.05
+
+
+def test_ik_solutions_are_distinct_branches_widest_margin_first():
+    """Several branches of the arm's redundancy, each on the pose, sorted by joint-limit
+    margin; centring along the self-motion never loses the pose or margin."""
+    arm = K.arm_model("right")
+    T = K.pose(K.GRASP_ROT["horizontal"], [0.40, -0.224, 0.66])
+    sols = arm.ik_solutions(T, np.random.default_rng(0), seeds=24)
+    assert len(sols) >= 3
+    margins = [arm.margin(q) for q in sols]
+    assert margins == sorted(margins, reverse=True)
+    for i, q in enumerate(sols):
+        pe, re = K.pose_error(arm.fk(q), T)
+        assert pe < 1e-3 and re < 1e-2
+        assert all(np.max(np.abs(q - o)) > 0.05 for o in sols[:i])
+    # centring a solution moves it away from the limits, on the same pose
+    plain = arm.ik(T, None, np.random.default_rng(3), restarts=12)
+    c = arm.center(plain.q, T)
+    assert arm.margin(c) >= arm.margin(plain.q)
+    assert K.pose_error(arm.fk(c), T)[0] < 1e-3
+    # the widest branch has far more margin than the one nearest the zero seed
+    assert arm.margin(c) > arm.margin(plain.q) + 0.05 and margins[0] > arm.margin(plain.q) + 0.2
+
+
+def test_saturated_cartesian_ik_solves_lines_that_stall_at_a_limit():
+    """Lines that start with one joint at its limit: plain clipped DLS stalls on some of
+    them; holding the saturated joint and re-solving with the others solves every line the
+    plain one solves and more."""
+    arm = K.arm_model("right")
+    rng = np.random.default_rng(0)
+    plain = sat = lost = 0
+    for _ in range(60):
+        q = rng.uniform(arm.lower, arm.upper)
+        j = rng.integers(7)
+        q[j] = arm.lower[j] if rng.random() < 0.5 else arm.upper[j]
+        d = rng.normal(size=3)
+        d = 0.05 * d / np.linalg.norm(d)
+        a = K.cartesian_path(arm, q, d, 0.005, 0.2, saturate=False)
+        b = K.cartesian_path(arm, q, d, 0.005, 0.2, saturate=True)
+        plain, sat, lost = plain + a.ok, sat + b.ok, lost + (a.ok and not b.ok)
+        if b.ok:
+            assert np.all(b.path >= arm.lower - 1e-9) and np.all(b.path <= arm.upper + 1e-9)
+            assert np.allclose(arm.fk(b.path[-1])[:3, 3], arm.fk(q)[:3, 3] + d, atol=1e-3)
+    assert lost == 0 and sat >= plain + 3

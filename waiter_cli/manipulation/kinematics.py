@@ -131,7 +131,26 @@ class ArmModel:
         pin.framesForwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
         return np.array(self.data.oMf[self.frame_ids[name]].homogeneous)
 
-    def _solve(self, T_goal: pin.SE3, q0, iters, damping, pos_tol, rot_tol, rot_weight):
+    def _saturated(self, q, dq, Jw, ew, damping):
+        """The DLS step with every joint that would cross its limit held at the limit and the
+        task re-solved with the remaining joints (redundancy resolution by saturation)."""
+        free = np.ones(7, bool)
+        fixed = np.zeros(7)
+        for _ in range(7):
+            qn = q + np.where(free, dq, fixed)
+            over = free & ((qn < self.lower) | (qn > self.upper))
+            if not over.any() or free.sum() - over.sum() < 1:
+                break
+            fixed[over] = np.clip(qn[over], self.lower[over], self.upper[over]) - q[over]
+            free &= ~over
+            Jf = Jw[:, free]
+            r = ew - Jw[:, ~free] @ fixed[~free]
+            dq = np.zeros(7)
+            dq[free] = Jf.T @ np.linalg.solve(Jf @ Jf.T + damping ** 2 * np.eye(6), r)
+        return np.where(free, dq, fixed)
+
+    def _solve(self, T_goal: pin.SE3, q0, iters, damping, pos_tol, rot_tol, rot_weight, saturate: bool = False):
+        """DLS iterations from ``q0`` (joints clipped to their limits; ``saturate``: see ``_saturated``)."""
         q = np.clip(np.asarray(q0, dtype=float), self.lower, self.upper)
         W = np.diag([1.0, 1.0, 1.0, rot_weight, rot_weight, rot_weight])
         last = np.inf
@@ -151,7 +170,10 @@ class ArmModel:
             pin.computeJointJacobians(self.model, self.data, q)
             J = pin.getFrameJacobian(self.model, self.data, self.fid, pin.LOCAL_WORLD_ALIGNED)
             Jw, ew = W @ J, W @ err
-            dq = Jw.T @ np.linalg.solve(Jw @ Jw.T + damping ** 2 * np.eye(6), ew)
+            A = Jw @ Jw.T + damping ** 2 * np.eye(6)
+            dq = Jw.T @ np.linalg.solve(A, ew)
+            if saturate and not np.all((q + dq >= self.lower) & (q + dq <= self.upper)):
+                dq = self._saturated(q, dq, Jw, ew, damping)  # a joint at its limit stops there, the others take over
             n = np.linalg.norm(dq)
             if n > 0.3:
                 dq *= 0.3 / n
@@ -160,7 +182,7 @@ class ArmModel:
 
     def ik(self, T_goal, q_seed=None, rng: np.random.Generator | None = None, restarts: int = 8,
            iters: int = 150, damping: float = 0.02, pos_tol: float = 5e-4, rot_tol: float = 5e-3,
-           rot_weight: float = 0.3, margin: float = 0.05) -> IKResult:
+           rot_weight: float = 0.3, margin: float = 0.05, saturate: bool = False) -> IKResult:
         """Damped least-squares IK: the seed first, then ``restarts`` random seeds (from
         ``rng``) inside the limits shrunk by ``margin``; among the solutions the one closest
         to the seed wins."""
@@ -174,7 +196,7 @@ class ArmModel:
             seeds += [rng.uniform(lo, hi) for _ in range(restarts)]
         best, best_res = None, None
         for k, s in enumerate(seeds):
-            q, pe, re, it = self._solve(goal, s, iters, damping, pos_tol, rot_tol, rot_weight)
+            q, pe, re, it = self._solve(goal, s, iters, damping, pos_tol, rot_tol, rot_weight, saturate)
             ok = pe < pos_tol and re < rot_tol
             res = IKResult(ok, q, float(pe), float(re), it, k)
             if ok:
@@ -186,6 +208,50 @@ class ArmModel:
             elif best_res is None or (not best_res.ok and pe + 0.05 * re < best_res.pos_err + 0.05 * best_res.rot_err):
                 best_res = res
         return best_res
+
+    def margin(self, q) -> float:
+        """Smallest distance (rad) of any joint of ``q`` from its limits."""
+        q = np.asarray(q, dtype=float)
+        return float(np.min(np.minimum(q - self.lower, self.upper - q)))
+
+    def center(self, q, T_goal, iters: int = 15, gain: float = 0.1) -> np.ndarray:
+        """``q`` moved along the arm's self-motion (the null space of the ee pose: the
+        seventh joint's redundancy) away from its joint limits, the ee kept at ``T_goal``:
+        gradient steps on sum(((q - mid) / half_range)^4) projected into the Jacobian's
+        null space, each followed by a few IK iterations back onto the pose. Returns ``q``
+        unchanged if the pose is lost."""
+        goal = pin.SE3(np.asarray(T_goal)[:3, :3].copy(), np.asarray(T_goal)[:3, 3].copy())
+        mid, half = 0.5 * (self.lower + self.upper), 0.5 * (self.upper - self.lower)
+        q0 = q = np.asarray(q, dtype=float).copy()
+        for _ in range(iters):
+            pin.computeJointJacobians(self.model, self.data, q)
+            pin.framesForwardKinematics(self.model, self.data, q)
+            J = pin.getFrameJacobian(self.model, self.data, self.fid, pin.LOCAL_WORLD_ALIGNED)
+            N = np.eye(7) - np.linalg.pinv(J) @ J
+            x = (q - mid) / half
+            q = np.clip(q - gain * N @ (4.0 * x ** 3 / half), self.lower, self.upper)
+            q, pe, re, _ = self._solve(goal, q, 30, 0.02, 5e-4, 5e-3, 0.3, saturate=True)
+        return q if (pe < 5e-4 and re < 5e-3 and self.margin(q) >= self.margin(q0)) else q0
+
+    def ik_solutions(self, T_goal, rng: np.random.Generator, seeds: int = 16, distinct: float = 0.25,
+                     center_iters: int = 15, margin: float = 0.05) -> list[np.ndarray]:
+        """The distinct IK solutions (joint distance > ``distinct`` rad) reached from the zero
+        seed and ``seeds`` random ones, each centred by ``center``, widest joint-limit margin
+        first. Unlike ``ik`` (the solution closest to the seed: one branch of the arm's
+        redundancy, often the one at a limit), this lets the caller try several branches."""
+        goal = pin.SE3(np.asarray(T_goal)[:3, :3].copy(), np.asarray(T_goal)[:3, 3].copy())
+        if float(np.linalg.norm(goal.translation - self.shoulder)) - self.reach > 5e-4:
+            return []
+        lo, hi = self.lower + margin, self.upper - margin
+        starts = [np.zeros(7)] + [rng.uniform(lo, hi) for _ in range(seeds)]
+        found: list[np.ndarray] = []
+        for s in starts:
+            q, pe, re, _ = self._solve(goal, s, 150, 0.02, 5e-4, 5e-3, 0.3, saturate=True)
+            if pe < 5e-4 and re < 5e-3 and all(np.max(np.abs(q - f)) > distinct for f in found):
+                found.append(q)
+        out = [self.center(q, T_goal, center_iters) for q in found]
+        return sorted(out, key=self.margin, reverse=True)
+
 
 
 def manipulability(arm: ArmModel, q) -> float:
@@ -254,10 +320,12 @@ class CartesianResult:
 
 
 def cartesian_path(arm: ArmModel, q_start, delta, eef_step: float = 0.005,
-                   jump_threshold: float = 0.15, pos_tol: float = 5e-4) -> CartesianResult:
+                   jump_threshold: float = 0.15, pos_tol: float = 5e-4, saturate: bool = False) -> CartesianResult:
     """Straight line of the ee from FK(q_start) by ``delta`` (base frame, orientation kept):
     IK at every ``eef_step``, each seeded with the previous solution; stops (fraction < 1)
-    if a step fails IK or any joint jumps more than ``jump_threshold`` rad."""
+    if a step fails IK or any joint jumps more than ``jump_threshold`` rad. ``saturate``: a
+    joint reaching its limit stops there and the others take up its share (plain clipped
+    DLS, like seeded KDL in MoveIt, stalls at the limit and the line fails part-way)."""
     q = np.asarray(q_start, dtype=float)
     T0 = arm.fk(q)
     delta = np.asarray(delta, dtype=float)
@@ -265,7 +333,7 @@ def cartesian_path(arm: ArmModel, q_start, delta, eef_step: float = 0.005,
     path = [q.copy()]
     for i in range(1, n + 1):
         T = offset_pose(T0, delta * i / n)
-        res = arm.ik(T, q, None, iters=60, pos_tol=pos_tol, rot_tol=3e-3)
+        res = arm.ik(T, q, None, iters=60, pos_tol=pos_tol, rot_tol=3e-3, saturate=saturate)
         if not res.ok:
             return CartesianResult(False, np.array(path), (i - 1) / n, f"no IK at {100 * i / n:.0f}% of the line")
         jump = float(np.max(np.abs(res.q - q)))
