@@ -115,3 +115,34 @@ def test_table_only_planning_scene_holds_no_tray():
     assert not isinstance(seen["table"][0], Failure), seen["table"][0]
     assert seen["table_and_tray"][1] and seen["table_and_tray"][2] == ["tray", "tray_table"]
     assert not seen["table"][1] and seen["table"][2] == ["tray_table"]
+
+
+def test_ik_branch_search_reaches_tray2_on_a_065_m_table():
+    """Tray2 on a table 5 cm higher than the shipped one: the single IK solution nearest the
+    zero seed (the thesis's selection) puts a joint at its limit along the lift from every
+    stance (``reach``); trying the distinct branches of the arms' redundancy, widest
+    joint-limit margin first, finds a stance whose whole sequence keeps its margins."""
+    from test_manip_sim import ORIGIN, SMALL, STANCE
+
+    from waiter_cli.config.resolve import load_scenario
+
+    scen, world = load_scenario({"extends": "cafe_manipulation", "tray": {"model": "tray2", "table_height": 0.65,
+                                 "jitter": {"xy": 0.0, "yaw_deg": 0.0}},
+                                 "robot": {"start_jitter": {"xy": 0.0, "yaw_deg": 0.0}, "start": STANCE}, **SMALL}, ORIGIN)
+    st = scen.robot.start
+    out = {}
+    with open_client() as client:
+        sim = build_world(client, scen, world, None)
+        h = sim.handles_in_base()
+        for select in ("first", "margin"):
+            ps = PlanningScene(world, (st.x, st.y, st.yaw))
+            try:
+                p = ManipulationParams(grasps={"ik_select": select}, motion={"saturate": select == "margin"})
+                out[select] = S.search(ps, p, np.random.default_rng(3), sim.tray_model, h["right"], h["left"],
+                                       (st.x, st.y, st.yaw))
+            finally:
+                ps.close()
+    assert isinstance(out["first"], Failure) and out["first"].stage == "reach", out["first"]
+    good = out["margin"]
+    assert not isinstance(good, Failure), good
+    assert good.check.terms["joint_margin_rad"] >= 0.03 and good.robust == 1

@@ -176,7 +176,7 @@ class AlignBase(SkillLeaf):
         t.scene.set_base_pose(*res.base_belief)
         self.bb.base_belief = tuple(res.base_belief)
         self.bb.handles = (np.asarray(res.right, float), np.asarray(res.left, float))
-        self.bb.q_seed = res.q_seed  # the stance's checked right-arm pre-grasp: the pick tries it first
+        self.bb.q_seed = res.q_seed  # the stance's checked pre-grasp (right, left): the pick tries it first
         return f"aligned ({m.get('align_drives', 0)} drive(s)), handles re-perceived"
 
 

@@ -14,9 +14,14 @@ retreat); the flat tab must be pinched level (a 6 deg pitch tilted tray1 7.5 deg
 lift), so tray1's family is its nominal grasp alone; tray2's bar may be taken tilted down
 a little more (pitch) and with the gripper rolled a little.
 
-``check_sequence`` decides one variant: right pre-grasp IK (``tries`` solutions from seeded
-restarts), the mirror or the left arm's own IK, the Cartesian approach, lift, place and
-retreat of both arms, collision checks of each in the planning scene, and a margin
+``SequenceChecker.check`` decides one variant: right pre-grasp IK (the default profile: the
+distinct branches of the arm's redundancy from ``grasps.ik_seeds`` seeds, each moved along
+its self-motion away from the joint limits, widest margin first, until ``tries`` of them got
+collision-free lines; the thesis: the solution nearest the zero seed per try), the mirror or
+the left arm's own IK (its other branches when the mirror image collides with a table the
+right arm clears), the Cartesian approach, lift, place and retreat of both arms
+(saturation-aware IK), collision checks of each in the planning scene (a failure names the
+colliding pair), and a margin
 ``score`` = the worst of three normalised margins along the sequence (joint-limit
 distance / ``joint_margin_ref``, Yoshikawa manipulability / ``manipulability_ref``,
 arm-table clearance / ``clearance_ref``); 1.0 means full margin everywhere. The stance
@@ -34,7 +39,7 @@ import numpy as np
 
 from waiter_cli.kinematics.phoebe import DOWN_RIGHT, mirror_pose, mirror_right_to_left
 from waiter_cli.manipulation import kinematics as K
-from waiter_cli.manipulation.planner import path_valid
+from waiter_cli.manipulation.planner import densify, path_valid
 
 # |yaw|, |pitch|, |roll| (deg) a style allows around its nominal grasp
 STYLE_LIMITS = {"horizontal": (0.0, 0.0, 0.0), "bridge": (0.0, 6.0, 4.0), "top_down": (10.0, 0.0, 10.0)}
@@ -149,12 +154,12 @@ class SequenceChecker:
 
     def _line(self, q_r, q_l, d_r, d_l, mirrored, what):
         mp = self.p.motion
-        cr = K.cartesian_path(self.ar, q_r, d_r, self.eef_step, mp.jump_threshold)
+        cr = K.cartesian_path(self.ar, q_r, d_r, self.eef_step, mp.jump_threshold, saturate=mp.saturate)
         if not cr.ok:
             return None, f"{what} (right arm): {cr.reason}, fraction {cr.fraction:.2f}"
         if mirrored:
             return _pair(cr.path, K.mirrored_path(cr.path)), ""
-        cl = K.cartesian_path(self.al, q_l, d_l, self.eef_step, mp.jump_threshold)
+        cl = K.cartesian_path(self.al, q_l, d_l, self.eef_step, mp.jump_threshold, saturate=mp.saturate)
         if not cl.ok:
             return None, f"{what} (left arm): {cl.reason}, fraction {cl.fraction:.2f}"
         return _pair(cr.path, cl.path), ""
@@ -165,13 +170,26 @@ class SequenceChecker:
         T_l_pre = K.offset_pose(tg.T_l, -seq.approach_m * tg.approach_l)
         down_l = mirror_right_to_left(DOWN_RIGHT)
         best = SequenceCheck(False, 0, "ik", "no IK solution for the right pre-grasp pose", targets=tg, mirrored=mirrored)
-        if seed is not None:  # first the solution continuing ``seed`` (e.g. the stance search's)
-            res = self.ar.ik(T_r_pre, seed, None, restarts=0)
+        margin = gp.ik_select == "margin"
+        if seed is not None:  # first the solution continuing ``seed`` (the stance search's: 7 right or 14 joints)
+            seed = np.asarray(seed, dtype=float)
+            res = self.ar.ik(T_r_pre, seed[:7], None, restarts=0, saturate=margin)
             if res.ok:
-                best = max(best, self._one(tg, res.q, T_l_pre, down_l, mirrored, seq, sc, gp),
+                best = max(best, self._one(tg, res.q, T_l_pre, down_l, mirrored, seq, sc, gp,
+                                           seed[7:] if len(seed) == 14 else None),
                            key=lambda c: (c.ok, c.depth, c.score))
                 if best.ok:
                     tries -= 1
+        if margin:  # several branches of the redundancy, widest margin first;
+            used = 0                    # ``tries`` counts those whose lines are collision-free
+            for q in self.ar.ik_solutions(T_r_pre, self.rng, gp.ik_seeds):
+                if used >= tries:
+                    break
+                out = self._one(tg, q, T_l_pre, down_l, mirrored, seq, sc, gp)
+                used += out.depth >= 6
+                if (out.ok, out.depth, out.score) > (best.ok, best.depth, best.score):
+                    best = out
+            return best
         for _ in range(tries):
             res = self.ar.ik(T_r_pre, None, self.rng, restarts=self.p.ik_restarts)
             if res is None or not res.ok:
@@ -181,18 +199,31 @@ class SequenceChecker:
                 best = out
         return best
 
-    def _one(self, tg, q_r, T_l_pre, down_l, mirrored, seq, sc, gp) -> SequenceCheck:
+    def _one(self, tg, q_r, T_l_pre, down_l, mirrored, seq, sc, gp, q_l_seed=None) -> SequenceCheck:
         fail = lambda d, st, why: SequenceCheck(False, d, st, why, targets=tg, mirrored=mirrored)  # noqa: E731
         if not sc.valid(q_r, down_l):
             return fail(1, "ik", "no collision-free IK solution for the right pre-grasp pose")
+        margin = gp.ik_select == "margin"
+        seeded = None  # the left arm continuing the given seed (the stance search's left solution)
+        if q_l_seed is not None and self.p.mirror != "strict":
+            rs = self.al.ik(T_l_pre, q_l_seed, None, restarts=0, saturate=margin)
+            seeded = rs.q if rs.ok else None
         q_l = K.mirror_joints(q_r)
         if not mirrored:
             rl = self.al.ik(T_l_pre, q_l, self.rng, restarts=self.p.ik_restarts)
-            if not rl.ok:
+            if not rl.ok and seeded is None:
                 return fail(2, "ik", "no IK solution for the left pre-grasp pose (mirror invalid)")
-            q_l = rl.q
-        if not sc.valid(q_r, q_l):
-            return fail(3, "ik", "pre-grasp configuration of the two arms in collision")
+            q_l = seeded if seeded is not None else (self.al.center(rl.q, T_l_pre) if margin else rl.q)
+        hits = sc.collisions(q_r, q_l)
+        if hits and margin and self.p.mirror != "strict":
+            # the left arm collides (the world is not symmetric about the base: a table
+            # off to one side): the seeded solution, then its other IK branches, widest margin first
+            for cand in ([seeded] if seeded is not None else []) + self.al.ik_solutions(T_l_pre, self.rng, gp.ik_seeds):
+                if sc.valid(q_r, cand):
+                    q_l, hits, mirrored = cand, [], False
+                    break
+        if hits:
+            return fail(3, "ik", f"pre-grasp configuration of the two arms in collision ({', '.join(sorted(set(hits))[:3])})")
         up = np.array([0.0, 0.0, seq.lift_m])
         lines, paths = [("approach", seq.approach_m * tg.approach_r, seq.approach_m * tg.approach_l),
                         ("lift", up, up), ("place", -seq.place_m * up / seq.lift_m, -seq.place_m * up / seq.lift_m),
@@ -204,11 +235,16 @@ class SequenceChecker:
                 return fail(4, "cartesian_path", why)
             paths.append(path)
             a, b = path[-1, :7], path[-1, 7:]
-        ok_a, _ = path_valid(sc.checker("both"), paths[0], 0.02)
-        ok_l = ok_a and path_valid(sc.checker("both", ignore=("tray",)), np.vstack(paths[1:]), 0.03)[0]
+        ok_a, bad = path_valid(sc.checker("both"), paths[0], 0.02)
+        ok_l, ignore = ok_a, ()
+        if ok_a:
+            ignore = ("tray",)
+            ok_l, bad = path_valid(sc.checker("both", ignore=ignore), np.vstack(paths[1:]), 0.03)
         if not (ok_a and ok_l):
-            return fail(5, "cartesian_path",
-                        f"{'approach' if not ok_a else 'lift, place or retreat'} path collides in the planning scene")
+            q = densify(np.vstack(paths[1:]) if ok_a else paths[0], 0.03 if ok_a else 0.02)[bad]
+            pairs = ", ".join(sorted(set(sc.collisions(q[:7], q[7:], ignore)))[:2])
+            return fail(5, "cartesian_path", f"{'approach' if not ok_a else 'lift, place or retreat'} path collides "
+                        f"in the planning scene{f' ({pairs})' if pairs else ''}")
         allq = np.vstack(paths)
         jm = float(min(np.min(np.minimum(allq[:, :7] - self.ar.lower, self.ar.upper - allq[:, :7])),
                        np.min(np.minimum(allq[:, 7:] - self.al.lower, self.al.upper - allq[:, 7:]))))
@@ -217,7 +253,7 @@ class SequenceChecker:
                         f"{math.degrees(max(jm, 0)):.1f} deg of its limit")
         keys = [paths[0][0], paths[0][-1], paths[1][-1], paths[2][-1]]
         w = min(min(K.manipulability(self.ar, q[:7]), K.manipulability(self.al, q[7:])) for q in keys)
-        clr = min(sc.clearance(q[:7], q[7:], ("tray",), gp.clearance_ref * 2) for q in keys[2:])
+        clr = min(sc.clearance(q[:7], q[7:], ("tray",), gp.clearance_ref * 2) for q in keys)
         terms = {"joint_margin_rad": round(jm, 4), "manipulability": round(w, 5), "clearance_m": round(clr, 4)}
         score = min(jm / gp.joint_margin_ref, w / gp.manipulability_ref, clr / gp.clearance_ref)
         return SequenceCheck(True, 7, "", "", float(score), q_r, q_l, paths[0], mirrored, terms, tg)

@@ -48,6 +48,9 @@ class MotionParams(Strict):
     cartesian_speed: float = Field(0.06, gt=0, description="m/s for approach/lift/place/retreat")
     eef_step: float = Field(0.005, gt=0)
     jump_threshold: float = Field(0.2, gt=0)
+    saturate: bool = Field(True, description=(
+        "Cartesian IK: a joint reaching its limit stops there and the other joints take up its share "
+        "(false: clipped DLS, which stalls at the limit, like seeded KDL)"))
 
 
 class SequenceParams(Strict):
@@ -93,6 +96,13 @@ class GraspParams(Strict):
     roll_deg: list[float] = Field(default_factory=lambda: [0.0, 4.0],
                                   description="gripper turned about its approach axis")
     ik_tries: int = Field(4, ge=1, description="IK solutions (random restarts) evaluated per grasp")
+    ik_select: Literal["margin", "first"] = Field("margin", description=(
+        "margin: the distinct solutions from ik_seeds seeds, moved along the arm's self-motion away from the "
+        "joint limits, widest margin first; first: the solution nearest the zero seed per try (KDL/MoveIt-like)"))
+    pick_margin_share: float = Field(0.5, gt=0, le=1, description=(
+        "after aligning, the pick's re-check accepts this share of the joint-limit margin and planning-scene "
+        "clearance the stance search demanded (hysteresis: the re-perceived scene has moved by a few mm)"))
+    ik_seeds: int = Field(16, ge=1, description="random IK seeds per pre-grasp pose (ik_select: margin)")
     min_joint_margin: float = Field(0.03, ge=0, description="rad every joint keeps from its limits along the sequence")
     joint_margin_ref: float = Field(0.30, gt=0, description="rad of joint-limit margin that counts as full margin")
     manipulability_ref: float = Field(0.02, gt=0, description="Yoshikawa index (m^3) that counts as full margin")
@@ -112,6 +122,8 @@ class StanceParams(Strict):
     cartesian_step_m: float = Field(0.01, gt=0, description="eef step of the search's Cartesian checks (coarser than the pick's)")
     ik_tries: int = Field(2, ge=1, description="IK solutions evaluated per candidate (the pick then tries grasps.ik_tries)")
     good_enough: float = Field(0.8, gt=0, description="stop early at a stance scoring this (0..1 scale)")
+    enough_feasible: int = Field(3, ge=1, description=(
+        "stop the distance scan after this many feasible stances (nearest the current distance first)"))
     robust: bool = Field(True, description=(
         "a stance must keep the sequence feasible at every corner of the alignment residual (else: reach)"))
     robust_candidates: int = Field(4, ge=1, description="feasible stances (best first) tried for robustness")
@@ -162,10 +174,10 @@ PROFILES: dict[str, dict[str, Any]] = {
     "thesis": {
         "align": False,
         "planning_scene": "table",
-        "grasps": {"search": False, "min_joint_margin": 0.0},  # MoveIt checks the joint limits, no margin
+        "grasps": {"search": False, "min_joint_margin": 0.0, "ik_select": "first"},  # MoveIt checks the joint limits, no margin
         "mirror": "strict",
         "follow_tray_yaw": False,
-        "motion": {"eef_step": 0.01, "jump_threshold": 0.5},
+        "motion": {"eef_step": 0.01, "jump_threshold": 0.5, "saturate": False},
         "sequence": {"place_m": 0.060, "place_until_contact": False},
         "tolerances": {"tilt_deg": 5.0},
     },

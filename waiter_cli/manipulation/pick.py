@@ -137,13 +137,13 @@ class PickPlace:
     def _cartesian(self, q_r, q_l, delta_r, what: str, delta_l=None) -> np.ndarray:
         mp = self.p.motion
         delta_r = np.asarray(delta_r, float)
-        cr = K.cartesian_path(self.ar, q_r, delta_r, mp.eef_step, mp.jump_threshold)
+        cr = K.cartesian_path(self.ar, q_r, delta_r, mp.eef_step, mp.jump_threshold, saturate=mp.saturate)
         if not cr.ok:
             raise Abort("cartesian_path", f"{what} (right arm): {cr.reason}, fraction {cr.fraction:.2f}")
         if self.mirrored:
             return self._both(cr.path)
         delta_l = delta_r.copy() if delta_l is None else np.asarray(delta_l, float)
-        cl = K.cartesian_path(self.al, q_l, delta_l, mp.eef_step, mp.jump_threshold)
+        cl = K.cartesian_path(self.al, q_l, delta_l, mp.eef_step, mp.jump_threshold, saturate=mp.saturate)
         if not cl.ok:
             raise Abort("cartesian_path", f"{what} (left arm): {cl.reason}, fraction {cl.fraction:.2f}")
         return self._both(cr.path, cl.path)
@@ -181,9 +181,17 @@ class PickPlace:
         else:
             self.scene.set_tray(self.sim.tray_model.urdf, self.scene.base_to_world(T_tray0))
         q_r0, q_l0 = self.sim.robot.arm_positions("right"), self.sim.robot.arm_positions("left")
-        checker = G.SequenceChecker(self.scene, self.p, self.rng)
-        best, verdicts = G.search(checker, self.sim.tray_model, handles_right, handles_left, self.p.grasps.ik_tries,
-                                  self.p.stance.good_enough, seed=q_seed)
+        # after the stance search (``q_seed``) the re-check at the reached stance accepts a share
+        # of the margins the search demanded (hysteresis: the re-perceived scene moved a little)
+        gp, share = self.p.grasps, (self.p.grasps.pick_margin_share if q_seed is not None else 1.0)
+        pp = self.p.model_copy(update={"grasps": gp.model_copy(update={"min_joint_margin": gp.min_joint_margin * share})})
+        checker = G.SequenceChecker(self.scene, pp, self.rng)
+        margin0, self.scene.margin = self.scene.margin, self.scene.margin * share
+        try:
+            best, verdicts = G.search(checker, self.sim.tray_model, handles_right, handles_left, gp.ik_tries,
+                                      self.p.stance.good_enough, seed=q_seed)
+        finally:
+            self.scene.margin = margin0
         tg = best.targets
         T_r_pre = K.offset_pose(tg.T_r, -seq.approach_m * tg.approach_r)
         T_l_pre = K.offset_pose(tg.T_l, -seq.approach_m * tg.approach_l)

@@ -36,7 +36,7 @@ class Aligned:
     left: np.ndarray
     base_belief: tuple[float, float, float]  # (x, y, yaw) the robot believes (start belief + odometry)
     log: ArmLog                # stance_dx_mm, stance_dy_mm, stance_dyaw_deg, align_s, align_residual_* ...
-    q_seed: np.ndarray | None = None  # the stance search's right-arm pre-grasp solution (seeds the pick's IK)
+    q_seed: np.ndarray | None = None  # the stance search's pre-grasp solution, right then left (seeds the pick's IK)
 
 
 def _residual(tray_model, right, left, distance: float, lateral: float) -> tuple[float, float, float]:
@@ -116,7 +116,7 @@ def align(sim, scene, params: ManipulationParams, rng: np.random.Generator, hand
         dx, dy, dyaw = S.stance_for(S.tray_in_base(sim.tray_model, right, left), st.distance, st.lateral)
         res = (dx, dy, dyaw)
         goal = S.compose(odom.pose, dx, dy, dyaw)
-    return Aligned(right, left, odom.pose, log, st.check.q_r)
+    return Aligned(right, left, odom.pose, log, np.concatenate([st.check.q_r, st.check.q_l]))
 
 
 @dataclass

@@ -12,7 +12,8 @@ one-dimensional in practice: the base faces the perceived tray squarely (then th
 is symmetric about the base's xz-plane and the mirror method holds) at a distance from a
 grid, laterally centred first and offset only if no centred stance works; the distances
 are tried nearest to the current one first and the first candidate scoring
-``good_enough`` ends the search (the least motion with nearly full margin).
+``good_enough``, or the ``enough_feasible``-th feasible one, ends the scan (the least motion
+with enough margin; a full scan costs several seconds).
 
 Robustness: the drive ends within ``drive.residual_m`` / ``residual_deg`` of the stance,
 so among the feasible candidates (best score first, at most ``robust_candidates``) the
@@ -28,7 +29,8 @@ planning scene holds the world the robot knows from its map) and the nominal gra
 sequence passes ``SequenceChecker.check`` with the planning scene's robot moved there (the
 other grasps of the family only if no nominal stance works). Without a ``good_enough``
 candidate the best score wins (ties: the shorter motion). Deterministic for a seed: the grid is fixed and the IK
-restarts draw from the given generator in a fixed order.
+seeds draw from the given generator in a fixed order. The chosen stance's pre-grasp joints
+(both arms) seed the pick's IK after the drive, so the pick continues the checked branch.
 """
 
 from __future__ import annotations
@@ -152,9 +154,9 @@ def search(scene, params, rng: np.random.Generator, tray_model, right, left,
                     continue
                 move = math.hypot(dx, dy) + 0.2 * abs(dyaw)
                 feasible.append(((round(c.score, 3), -move), Stance(dx, dy, dyaw, d, lat, c.score, c, 0)))
-                if c.score >= sp.good_enough:
-                    break  # the nearest stance with (nearly) full margin
-            if any(f[1].score >= sp.good_enough for f in feasible):
+                if c.score >= sp.good_enough or len(feasible) >= sp.enough_feasible:
+                    break  # the nearest stance with (nearly) full margin, or enough to choose from
+            if any(f[1].score >= sp.good_enough for f in feasible) or len(feasible) >= sp.enough_feasible:
                 break
         ranked = [f[1] for f in sorted(feasible, key=lambda f: f[0], reverse=True)]
         if ranked and not sp.robust:
@@ -192,7 +194,7 @@ def _holds_within_residual(scene, checker, tray_model, right, left, base_belief,
         scene.set_base_pose(*compose(base_belief, dx, dy, dyaw))
         try:
             c, _ = G.search(checker, tray_model, in_frame(right, dx, dy, dyaw), in_frame(left, dx, dy, dyaw),
-                            params.stance.ik_tries, seed=st.check.q_r)
+                            params.stance.ik_tries, seed=np.concatenate([st.check.q_r, st.check.q_l]))
         finally:
             scene.set_base_pose(*base_belief)
         n += 1
