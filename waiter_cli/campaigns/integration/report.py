@@ -183,18 +183,16 @@ def integration_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts
 
 
 def _map_plot(plt, rows, loaded, resolved, out_dir):
+    from waiter_cli.config.outlines import shapes
     from waiter_cli.config.world import World
-    from waiter_cli.integration.geometry import shapes
 
     fig, ax = plt.subplots(figsize=(5, 9))
     world = World.model_validate(resolved["world"]) if "world" in resolved else None
     if world is not None:
         (x0, x1), (y0, y1) = world.interior.x, world.interior.y
         ax.plot([x0, x1, x1, x0, x0], [y0, y0, y1, y1, y0], "k-", lw=1)
-        for sh in shapes(world):
-            ax.add_patch(plt.Circle((sh.x, sh.y), sh.radius, color="0.7") if sh.radius > 0 else
-                         plt.Rectangle((sh.x - sh.half[0], sh.y - sh.half[1]), 2 * sh.half[0], 2 * sh.half[1],
-                                       color="0.7"))
+        for sh in shapes(world):  # each top as its outline, turned with its yaw
+            ax.add_patch(plt.Polygon(sh.boundary(), closed=True, color="0.7"))
     sc = None
     for a in loaded.values():
         d = a.get("driven")
