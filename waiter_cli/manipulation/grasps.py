@@ -147,10 +147,13 @@ def _pair(path_r, path_l):
 class SequenceChecker:
     """``check(tg, mirrored)``: the sequence of one grasp at the scene's current base pose."""
 
-    def __init__(self, scene, params, rng: np.random.Generator, eef_step: float | None = None):
+    def __init__(self, scene, params, rng: np.random.Generator, eef_step: float | None = None,
+                 padding: dict | None = None):
         self.scene, self.p, self.rng = scene, params, rng
         self.ar, self.al = K.arm_model("right"), K.arm_model("left")
         self.eef_step = eef_step or params.motion.eef_step
+        self.padding = padding  # per obstacle, on top of the scene's margin (negative: less)
+        self.start: np.ndarray | None = None  # the arms' joints (14) the motion to the pre-grasp starts from
 
     def _line(self, q_r, q_l, d_r, d_l, mirrored, what):
         mp = self.p.motion
@@ -181,14 +184,19 @@ class SequenceChecker:
                 if best.ok:
                     tries -= 1
         if margin:  # several branches of the redundancy, widest margin first;
-            used = 0                    # ``tries`` counts those whose lines are collision-free
+            used, feasible = 0, [best] if best.ok else []  # ``tries`` counts those with collision-free lines
             for q in self.ar.ik_solutions(T_r_pre, self.rng, gp.ik_seeds):
                 if used >= tries:
                     break
                 out = self._one(tg, q, T_l_pre, down_l, mirrored, seq, sc, gp)
                 used += out.depth >= 6
+                feasible += [out] if out.ok else []
                 if (out.ok, out.depth, out.score) > (best.ok, best.depth, best.score):
                     best = out
+            if len(feasible) > 1:  # the least arm motion among those with enough of the best margin
+                start = self.start if self.start is not None else np.concatenate([DOWN_RIGHT, down_l])
+                good = [c for c in feasible if c.score >= gp.least_motion_share * best.score]
+                best = min(good, key=lambda c: float(np.linalg.norm(np.concatenate([c.q_r, c.q_l]) - start)))
             return best
         for _ in range(tries):
             res = self.ar.ik(T_r_pre, None, self.rng, restarts=self.p.ik_restarts)
@@ -201,7 +209,8 @@ class SequenceChecker:
 
     def _one(self, tg, q_r, T_l_pre, down_l, mirrored, seq, sc, gp, q_l_seed=None) -> SequenceCheck:
         fail = lambda d, st, why: SequenceCheck(False, d, st, why, targets=tg, mirrored=mirrored)  # noqa: E731
-        if not sc.valid(q_r, down_l):
+        pad = self.padding
+        if not sc.valid(q_r, down_l, padding=pad):
             return fail(1, "ik", "no collision-free IK solution for the right pre-grasp pose")
         margin = gp.ik_select == "margin"
         seeded = None  # the left arm continuing the given seed (the stance search's left solution)
@@ -214,12 +223,12 @@ class SequenceChecker:
             if not rl.ok and seeded is None:
                 return fail(2, "ik", "no IK solution for the left pre-grasp pose (mirror invalid)")
             q_l = seeded if seeded is not None else (self.al.center(rl.q, T_l_pre) if margin else rl.q)
-        hits = sc.collisions(q_r, q_l)
+        hits = sc.collisions(q_r, q_l, padding=pad)
         if hits and margin and self.p.mirror != "strict":
             # the left arm collides (the world is not symmetric about the base: a table
             # off to one side): the seeded solution, then its other IK branches, widest margin first
             for cand in ([seeded] if seeded is not None else []) + self.al.ik_solutions(T_l_pre, self.rng, gp.ik_seeds):
-                if sc.valid(q_r, cand):
+                if sc.valid(q_r, cand, padding=pad):
                     q_l, hits, mirrored = cand, [], False
                     break
         if hits:
@@ -235,14 +244,14 @@ class SequenceChecker:
                 return fail(4, "cartesian_path", why)
             paths.append(path)
             a, b = path[-1, :7], path[-1, 7:]
-        ok_a, bad = path_valid(sc.checker("both"), paths[0], 0.02)
+        ok_a, bad = path_valid(sc.checker("both", padding=pad), paths[0], 0.02)
         ok_l, ignore = ok_a, ()
         if ok_a:
             ignore = ("tray",)
-            ok_l, bad = path_valid(sc.checker("both", ignore=ignore), np.vstack(paths[1:]), 0.03)
+            ok_l, bad = path_valid(sc.checker("both", ignore=ignore, padding=pad), np.vstack(paths[1:]), 0.03)
         if not (ok_a and ok_l):
             q = densify(np.vstack(paths[1:]) if ok_a else paths[0], 0.03 if ok_a else 0.02)[bad]
-            pairs = ", ".join(sorted(set(sc.collisions(q[:7], q[7:], ignore)))[:2])
+            pairs = ", ".join(sorted(set(sc.collisions(q[:7], q[7:], ignore, pad)))[:2])
             return fail(5, "cartesian_path", f"{'approach' if not ok_a else 'lift, place or retreat'} path collides "
                         f"in the planning scene{f' ({pairs})' if pairs else ''}")
         allq = np.vstack(paths)

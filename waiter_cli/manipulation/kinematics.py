@@ -234,11 +234,12 @@ class ArmModel:
         return q if (pe < 5e-4 and re < 5e-3 and self.margin(q) >= self.margin(q0)) else q0
 
     def ik_solutions(self, T_goal, rng: np.random.Generator, seeds: int = 16, distinct: float = 0.25,
-                     center_iters: int = 15, margin: float = 0.05) -> list[np.ndarray]:
+                     center_iters: int = 15, margin: float = 0.05, most: int = 6) -> list[np.ndarray]:
         """The distinct IK solutions (joint distance > ``distinct`` rad) reached from the zero
-        seed and ``seeds`` random ones, each centred by ``center``, widest joint-limit margin
-        first. Unlike ``ik`` (the solution closest to the seed: one branch of the arm's
-        redundancy, often the one at a limit), this lets the caller try several branches."""
+        seed and up to ``seeds`` random ones (stopping at ``most`` solutions), each centred by
+        ``center``, widest joint-limit margin first. Unlike ``ik`` (the solution closest to the
+        seed: one branch of the arm's redundancy, often the one at a limit), this lets the
+        caller try several branches."""
         goal = pin.SE3(np.asarray(T_goal)[:3, :3].copy(), np.asarray(T_goal)[:3, 3].copy())
         if float(np.linalg.norm(goal.translation - self.shoulder)) - self.reach > 5e-4:
             return []
@@ -249,6 +250,8 @@ class ArmModel:
             q, pe, re, _ = self._solve(goal, s, 150, 0.02, 5e-4, 5e-3, 0.3, saturate=True)
             if pe < 5e-4 and re < 5e-3 and all(np.max(np.abs(q - f)) > distinct for f in found):
                 found.append(q)
+                if len(found) >= most:
+                    break
         out = [self.center(q, T_goal, center_iters) for q in found]
         return sorted(out, key=self.margin, reverse=True)
 

@@ -100,8 +100,11 @@ class GraspParams(Strict):
         "margin: the distinct solutions from ik_seeds seeds, moved along the arm's self-motion away from the "
         "joint limits, widest margin first; first: the solution nearest the zero seed per try (KDL/MoveIt-like)"))
     pick_margin_share: float = Field(0.5, gt=0, le=1, description=(
-        "after aligning, the pick's re-check accepts this share of the joint-limit margin and planning-scene "
+        "after aligning, the pick's re-check accepts this share of the joint-limit margin and of the table "
         "clearance the stance search demanded (hysteresis: the re-perceived scene has moved by a few mm)"))
+    least_motion_share: float = Field(0.5, gt=0, le=1, description=(
+        "among the feasible IK branches of a grasp, the one nearest the arms' current joints whose score is at least "
+        "this share of the best (ik_select: margin; less arm motion: shorter plans and executions)"))
     ik_seeds: int = Field(16, ge=1, description="random IK seeds per pre-grasp pose (ik_select: margin)")
     min_joint_margin: float = Field(0.03, ge=0, description="rad every joint keeps from its limits along the sequence")
     joint_margin_ref: float = Field(0.30, gt=0, description="rad of joint-limit margin that counts as full margin")

@@ -182,16 +182,15 @@ class PickPlace:
             self.scene.set_tray(self.sim.tray_model.urdf, self.scene.base_to_world(T_tray0))
         q_r0, q_l0 = self.sim.robot.arm_positions("right"), self.sim.robot.arm_positions("left")
         # after the stance search (``q_seed``) the re-check at the reached stance accepts a share
-        # of the margins the search demanded (hysteresis: the re-perceived scene moved a little)
+        # of the joint-limit margin and of the table clearance the search demanded (hysteresis:
+        # the re-perceived scene moved a little); the perceived tray keeps the full margin
         gp, share = self.p.grasps, (self.p.grasps.pick_margin_share if q_seed is not None else 1.0)
         pp = self.p.model_copy(update={"grasps": gp.model_copy(update={"min_joint_margin": gp.min_joint_margin * share})})
-        checker = G.SequenceChecker(self.scene, pp, self.rng)
-        margin0, self.scene.margin = self.scene.margin, self.scene.margin * share
-        try:
-            best, verdicts = G.search(checker, self.sim.tray_model, handles_right, handles_left, gp.ik_tries,
-                                      self.p.stance.good_enough, seed=q_seed)
-        finally:
-            self.scene.margin = margin0
+        relax = {n: -(1.0 - share) * self.scene.margin for n in self.scene.obstacles if n != "tray"}
+        checker = G.SequenceChecker(self.scene, pp, self.rng, padding=relax if share < 1.0 else None)
+        checker.start = np.concatenate([q_r0, q_l0])
+        best, verdicts = G.search(checker, self.sim.tray_model, handles_right, handles_left, gp.ik_tries,
+                                  self.p.stance.good_enough, seed=q_seed)
         tg = best.targets
         T_r_pre = K.offset_pose(tg.T_r, -seq.approach_m * tg.approach_r)
         T_l_pre = K.offset_pose(tg.T_l, -seq.approach_m * tg.approach_l)
