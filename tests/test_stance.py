@@ -54,7 +54,7 @@ def test_unreachable_tray_is_a_reach_failure_before_any_motion():
         looks = []
         try:
             out = align(sim, ps, ManipulationParams(), np.random.default_rng(0), h["right"] + up, h["left"] + up,
-                        (st.x, st.y, st.yaw), lambda: looks.append(1), ArmLog())
+                        (st.x, st.y, st.yaw), lambda aim: looks.append(1), ArmLog())
         finally:
             ps.close()
         assert isinstance(out, Failure) and out.stage == "reach", out

@@ -149,15 +149,16 @@ class AlignBase(SkillLeaf):
             from waiter_cli.manipulation.skills import align
         except ImportError:
             return Failure("align", "alignment skill not available (waiter_cli.manipulation.skills.align)")
+        from waiter_cli.kinematics.phoebe import shared_kinematics
         from waiter_cli.perception.skill import perceive
 
         t = self.trial
         right, left = self.bb.handles
         looks = [0]  # re-looks so far (their stream suffixes: AlignBase1, AlignBase2, ...)
 
-        def look():
+        def look(aim=None):
             looks[0] += 1
-            pan, tilt = t.sim.robot.ptu_angles()
+            pan, tilt = shared_kinematics().aim_ptu(aim) if aim is not None else t.sim.robot.ptu_angles()
             s = perceive(Streams(t.ctx, f"{self.name}{looks[0]}"), t.sim, t.sim.scenario.sensors.camera, t.pipeline,
                          pan, tilt, t.p.ptu_settle_s)
             return s if failed(s) else (np.asarray(s.estimate.right, float), np.asarray(s.estimate.left, float))

@@ -138,6 +138,18 @@ class PhoebeKinematics:
         """Pose of ``xtion_optical_frame`` (z forward, x right, y down)."""
         return self.fk("xtion_optical_frame", {"ptu_pan_joint": pan, "ptu_tilt_joint": tilt})
 
+    def aim_ptu(self, point_base, iterations: int = 6) -> tuple[float, float]:
+        """(pan, tilt) that put ``point_base`` (base frame) on the camera's optical axis,
+        within the PTU's limits (fixed-point iterations on the optical-frame bearing)."""
+        pan, tilt = 0.0, -0.7
+        (p_lo, p_hi), (t_lo, t_hi) = self.joint_limits("ptu_pan_joint"), self.joint_limits("ptu_tilt_joint")
+        target = np.append(np.asarray(point_base, dtype=float), 1.0)
+        for _ in range(iterations):
+            d = np.linalg.inv(self.camera_pose(pan, tilt)) @ target  # x right, y down, z forward
+            pan = float(np.clip(pan - np.arctan2(d[0], d[2]), p_lo, p_hi))
+            tilt = float(np.clip(tilt - np.arctan2(d[1], d[2]), t_lo, t_hi))
+        return pan, tilt
+
 
 @functools.cache
 def shared_kinematics() -> PhoebeKinematics:

@@ -147,6 +147,9 @@ class AlignParams(Strict):
     residual_m: float = Field(0.006, gt=0, description="re-looked stance error that triggers one more correction")
     residual_deg: float = Field(1.0, gt=0)
     corrections: int = Field(1, ge=0)
+    relook_aim: bool = Field(True, description=(
+        "re-look with the PTU aimed at where the tray centre should be after the drive (false: the first look's "
+        "PTU, which after a drive towards a low table cuts the near handle off at the image border)"))
     segment_timeout_s: float = Field(20.0, gt=0, description="simulated s per segment before it is an align failure")
     backoff_m: list[float] = Field(default_factory=lambda: [0.0, 0.08, 0.15],
                                    description="turn this far before the stance and drive the rest straight, first collision-free wins")

@@ -47,12 +47,14 @@ def _residual(tray_model, right, left, distance: float, lateral: float) -> tuple
 
 
 def align(sim, scene, params: ManipulationParams, rng: np.random.Generator, handles_right, handles_left,
-          base_belief: tuple[float, float, float], look: Callable[[], tuple[np.ndarray, np.ndarray] | Failure],
+          base_belief: tuple[float, float, float],
+          look: Callable[[np.ndarray | None], tuple[np.ndarray, np.ndarray] | Failure],
           log: ArmLog | None = None) -> Aligned | Failure:
     """Search the stance from the perceived handles (``manipulation.stance``; no stance ->
     ``Failure("reach", ...)`` before any motion), drive there slowly on the wheels
     (turn-drive-turn on odometry, the swept base poses collision-checked in ``scene``,
-    which is set to ``base_belief``), re-look with ``look()``, and correct once more
+    which is set to ``base_belief``), re-look with ``look(aim)`` (``aim``: where the tray centre
+    should now be, base frame, for the PTU; None with ``drive.relook_aim`` off), and correct once more
     (``drive.corrections``) if the re-looked stance error exceeds ``drive.residual_m`` /
     ``residual_deg``. A failed drive or re-look is ``Failure("align", ...)``. With
     ``params.align`` false nothing moves and the handles are returned as given."""
@@ -103,7 +105,8 @@ def align(sim, scene, params: ManipulationParams, rng: np.random.Generator, hand
         m["align_s"] = round(driver.time, 3)
         if why:
             return Failure("align", why)
-        seen = look()
+        z = 0.5 * float(right[2] + left[2])  # the handles' height: the tray stays where it was
+        seen = look(np.array([st.distance, st.lateral, z]) if dp.relook_aim else None)
         if isinstance(seen, Failure):
             return Failure("align", f"re-look after driving: {seen.reason}")
         right, left = (np.asarray(v, float) for v in seen)

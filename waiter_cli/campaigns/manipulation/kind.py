@@ -104,7 +104,7 @@ class Manipulation(CampaignKind):
             scene = PlanningScene(world)
             try:
                 scene.set_base_pose(st.x, st.y, st.yaw)  # where the robot believes it is: no localisation here
-                look = lambda: _relook(ctx, sim, scen, pipe, p)  # noqa: E731
+                look = lambda aim: _relook(ctx, sim, scen, pipe, p, aim)  # noqa: E731
                 t1 = time.perf_counter()
                 res = align(sim, scene, p, ctx.rng("align"), est.right, est.left, (st.x, st.y, st.yaw), look, log)
                 m["align_wall_s"] = round(time.perf_counter() - t1, 4)
@@ -164,12 +164,15 @@ class Manipulation(CampaignKind):
         return manipulation_summary(rows)
 
 
-def _relook(ctx, sim, scen, pipe, p):
-    """The re-look of ``align``: perceive again, (right, left) handle points or the Failure."""
+def _relook(ctx, sim, scen, pipe, p, aim=None):
+    """The re-look of ``align``: perceive again (the PTU aimed at ``aim``, base frame, if
+    given), (right, left) handle points or the Failure."""
+    from waiter_cli.kinematics.phoebe import shared_kinematics
     from waiter_cli.perception.skill import perceive
     from waiter_cli.skills import failed
 
-    sensed = perceive(ctx, sim, scen.sensors.camera, pipe, p.ptu.pan, p.ptu.tilt, p.ptu_settle_s)
+    pan, tilt = shared_kinematics().aim_ptu(aim) if aim is not None else (p.ptu.pan, p.ptu.tilt)
+    sensed = perceive(ctx, sim, scen.sensors.camera, pipe, pan, tilt, p.ptu_settle_s)
     return sensed if failed(sensed) else (sensed.estimate.right, sensed.estimate.left)
 
 
