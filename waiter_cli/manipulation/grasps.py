@@ -148,12 +148,12 @@ class SequenceChecker:
     """``check(tg, mirrored)``: the sequence of one grasp at the scene's current base pose."""
 
     def __init__(self, scene, params, rng: np.random.Generator, eef_step: float | None = None,
-                 padding: dict | None = None):
+                 padding: dict | None = None, start: np.ndarray | None = None):
         self.scene, self.p, self.rng = scene, params, rng
         self.ar, self.al = K.arm_model("right"), K.arm_model("left")
         self.eef_step = eef_step or params.motion.eef_step
         self.padding = padding  # per obstacle, on top of the scene's margin (negative: less)
-        self.start: np.ndarray | None = None  # the arms' joints (14) the motion to the pre-grasp starts from
+        self.start = start  # the arms' joints (14) the motion to the pre-grasp starts from (None: arms down)
 
     def _line(self, q_r, q_l, d_r, d_l, mirrored, what):
         mp = self.p.motion
@@ -255,8 +255,7 @@ class SequenceChecker:
             return fail(5, "cartesian_path", f"{'approach' if not ok_a else 'lift, place or retreat'} path collides "
                         f"in the planning scene{f' ({pairs})' if pairs else ''}")
         allq = np.vstack(paths)
-        jm = float(min(np.min(np.minimum(allq[:, :7] - self.ar.lower, self.ar.upper - allq[:, :7])),
-                       np.min(np.minimum(allq[:, 7:] - self.al.lower, self.al.upper - allq[:, 7:]))))
+        jm = min(self.ar.margin(allq[:, :7]), self.al.margin(allq[:, 7:]))
         if jm < gp.min_joint_margin:
             return fail(6, "cartesian_path", f"{_tightest(self, paths, ('approach', 'lift', 'place', 'retreat'))} within "
                         f"{math.degrees(max(jm, 0)):.1f} deg of its limit")

@@ -123,6 +123,15 @@ class ArmModel:
         lengths = [np.linalg.norm(self.model.jointPlacements[j].translation) for j in range(2, self.model.njoints)]
         self.reach = float(sum(lengths) + np.linalg.norm(self.model.frames[self.fid].placement.translation))
 
+    @staticmethod
+    def _se3(T) -> pin.SE3:
+        T = np.asarray(T, dtype=float)
+        return pin.SE3(T[:3, :3].copy(), T[:3, 3].copy())
+
+    def _beyond_reach(self, goal: pin.SE3) -> float:
+        """How far (m) ``goal`` lies beyond the arm's reach bound (<= 0: within it)."""
+        return float(np.linalg.norm(goal.translation - self.shoulder)) - self.reach
+
     def fk(self, q) -> np.ndarray:
         pin.framesForwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
         return np.array(self.data.oMf[self.fid].homogeneous)
@@ -186,9 +195,9 @@ class ArmModel:
         """Damped least-squares IK: the seed first, then ``restarts`` random seeds (from
         ``rng``) inside the limits shrunk by ``margin``; among the solutions the one closest
         to the seed wins."""
-        goal = pin.SE3(np.asarray(T_goal)[:3, :3].copy(), np.asarray(T_goal)[:3, 3].copy())
+        goal = self._se3(T_goal)
         seeds = [np.zeros(7) if q_seed is None else np.asarray(q_seed, dtype=float)]
-        gap = float(np.linalg.norm(goal.translation - self.shoulder)) - self.reach
+        gap = self._beyond_reach(goal)
         if gap > pos_tol:  # beyond the arm's reach bound: no seed can converge
             return IKResult(False, np.clip(seeds[0], self.lower, self.upper), gap, float("inf"), 0, 0)
         if rng is not None:
@@ -220,7 +229,7 @@ class ArmModel:
         gradient steps on sum(((q - mid) / half_range)^4) projected into the Jacobian's
         null space, each followed by a few IK iterations back onto the pose. Returns ``q``
         unchanged if the pose is lost."""
-        goal = pin.SE3(np.asarray(T_goal)[:3, :3].copy(), np.asarray(T_goal)[:3, 3].copy())
+        goal = self._se3(T_goal)
         mid, half = 0.5 * (self.lower + self.upper), 0.5 * (self.upper - self.lower)
         q0 = q = np.asarray(q, dtype=float).copy()
         for _ in range(iters):
@@ -240,8 +249,8 @@ class ArmModel:
         ``center``, widest joint-limit margin first. Unlike ``ik`` (the solution closest to the
         seed: one branch of the arm's redundancy, often the one at a limit), this lets the
         caller try several branches."""
-        goal = pin.SE3(np.asarray(T_goal)[:3, :3].copy(), np.asarray(T_goal)[:3, 3].copy())
-        if float(np.linalg.norm(goal.translation - self.shoulder)) - self.reach > 5e-4:
+        goal = self._se3(T_goal)
+        if self._beyond_reach(goal) > 5e-4:
             return []
         lo, hi = self.lower + margin, self.upper - margin
         starts = [np.zeros(7)] + [rng.uniform(lo, hi) for _ in range(seeds)]

@@ -187,8 +187,8 @@ class PickPlace:
         gp, share = self.p.grasps, (self.p.grasps.pick_margin_share if q_seed is not None else 1.0)
         pp = self.p.model_copy(update={"grasps": gp.model_copy(update={"min_joint_margin": gp.min_joint_margin * share})})
         relax = {n: -(1.0 - share) * self.scene.margin for n in self.scene.obstacles if n != "tray"}
-        checker = G.SequenceChecker(self.scene, pp, self.rng, padding=relax if share < 1.0 else None)
-        checker.start = np.concatenate([q_r0, q_l0])
+        checker = G.SequenceChecker(self.scene, pp, self.rng, padding=relax if share < 1.0 else None,
+                                    start=np.concatenate([q_r0, q_l0]))
         best, verdicts = G.search(checker, self.sim.tray_model, handles_right, handles_left, gp.ik_tries,
                                   self.p.stance.good_enough, seed=q_seed)
         tg = best.targets
