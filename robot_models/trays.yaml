@@ -24,6 +24,11 @@
 #                 tray1: middle of the free tab length between the short wall's outer
 #                 face (0.18) and the lip's inner face (0.268), at tab centre height.
 #                 tray2: centre of the bridge bar.
+#   grasp_slide   how far the centre between the fingers may move from `grasp` along the
+#                 long axis, either way, with the fingers (0.02 wide along it) still on the
+#                 free part of the handle. tray1: free tab 0.18..0.268 (0.044 either side of
+#                 the grasp) minus the finger's half width 0.010. tray2: 0 (the fingers
+#                 close across the 0.01 bar).
 #   grasp_minus_handle (implicit) = grasp - handles: constant offset a pick can apply to
 #                 a detected handle point.
 #
@@ -53,6 +58,7 @@ tray1:
   grasp:
     plus_x: [0.224, 0.0, 0.055]
     minus_x: [-0.224, 0.0, 0.055]
+  grasp_slide: 0.034
 tray2:
   urdf: tray2.urdf
   mass: 0.25

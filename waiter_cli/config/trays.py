@@ -41,6 +41,9 @@ class TrayModel(Strict):
     handle_size: Vec3 = Field(description="full box size of the grasped part (m)")
     handles: EndPoints = Field(description="outermost point of each handle (what perception targets)")
     grasp: EndPoints = Field(description="where the centre between the closed fingers should be")
+    grasp_slide: float = Field(0.0, ge=0, description=(
+        "how far the centre between the fingers may move from `grasp` along the tray's long axis, either way, "
+        "with both fingers still on the free part of the handle (m; 0: the handle allows no slide)"))
 
     @property
     def urdf_path(self):

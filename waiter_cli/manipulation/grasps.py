@@ -11,13 +11,22 @@ two obstacles (tray1's tab between the short wall and its end lip, tray2's bar b
 posts), so the approach may not turn about the vertical (a turned approach and its retreat
 run diagonally into the wall or lip: measured, a +8 deg variant dragged tray1 3 cm on the
 retreat); the flat tab must be pinched level (a 6 deg pitch tilted tray1 7.5 deg in the
-lift), so tray1's family is its nominal grasp alone; tray2's bar may be taken tilted down
-a little more (pitch) and with the gripper rolled a little.
+lift), so tray1's family turns nothing; tray2's bar may be taken tilted down a little more
+(pitch) and with the gripper rolled a little. A variant may also slide the grasp point
+outward along the tray's long axis (both handles alike) as far as the tray's
+``grasp_slide`` allows with ``slide_clearance_m`` to spare: tray1's tab is free over 8.8
+cm, and a grasp 2 cm further out keeps the inner arm's elbow off a small table when the
+tray stands near one of its sides (the elbow of an arm reaching 4 cm in over the top of a
+0.70 m table otherwise has to pass below the table's surface); tray2's fingers close across
+its bar, which allows no slide.
 
 ``SequenceChecker.check`` decides one variant: right pre-grasp IK (the default profile: the
 distinct branches of the arm's redundancy from ``grasps.ik_seeds`` seeds, each moved along
 its self-motion away from the joint limits, widest margin first, until ``tries`` of them got
-collision-free lines; the thesis: the solution nearest the zero seed per try), the mirror or
+collision-free lines; a branch whose arms collide is also tried with the elbows swung along
+the arms' self-motion, ``swivel_steps`` of ``swivel_rad`` each way, nearest first: the
+centring maximises the joint margin only and may leave an elbow low over the table; the
+thesis: the solution nearest the zero seed per try), the mirror or
 the left arm's own IK (its other branches when the mirror image collides with a table the
 right arm clears), the Cartesian approach, lift, place and retreat of both arms
 (saturation-aware IK), collision checks of each in the planning scene (a failure names the
@@ -51,23 +60,29 @@ class GraspVariant:
     yaw_deg: float = 0.0
     pitch_deg: float = 0.0
     roll_deg: float = 0.0
+    slide_m: float = 0.0  # the grasp point moved outward (+) along the tray's long axis, both handles
 
     @property
     def name(self) -> str:
-        if not (self.yaw_deg or self.pitch_deg or self.roll_deg):
+        if not (self.yaw_deg or self.pitch_deg or self.roll_deg or self.slide_m):
             return f"{self.style}"
-        return f"{self.style}(y{self.yaw_deg:+.0f},p{self.pitch_deg:+.0f},r{self.roll_deg:+.0f})"
+        turn = f"y{self.yaw_deg:+.0f},p{self.pitch_deg:+.0f},r{self.roll_deg:+.0f}"
+        return f"{self.style}({turn}{f',s{1000 * self.slide_m:+.0f}mm' if self.slide_m else ''})"
 
 
-def family(style: str, gp) -> list[GraspVariant]:
-    """The nominal grasp first, then every allowed combination of ``gp``'s offsets."""
+def family(tray_model, gp) -> list[GraspVariant]:
+    """The nominal grasp first, then every allowed combination of ``gp``'s offsets: the
+    turns within the handle style's ``STYLE_LIMITS``, the slides along the handle within
+    the tray's ``grasp_slide`` less ``gp.slide_clearance_m``."""
+    style = K.STYLE_FOR_HANDLE[tray_model.handle_style]
     if not gp.search:
         return [GraspVariant(style)]
     ly, lp, lr = STYLE_LIMITS.get(style, (0.0, 0.0, 0.0))
+    ls = float(tray_model.grasp_slide) - gp.slide_clearance_m
     out = [GraspVariant(style)]
-    for y, pt, r in itertools.product(gp.yaw_deg, gp.pitch_deg, gp.roll_deg):
-        v = GraspVariant(style, float(y), float(pt), float(r))
-        if abs(y) <= ly and abs(pt) <= lp and abs(r) <= lr and v not in out:
+    for sl, y, pt, r in itertools.product(gp.slide_m, gp.yaw_deg, gp.pitch_deg, gp.roll_deg):
+        v = GraspVariant(style, float(y), float(pt), float(r), float(sl))
+        if abs(y) <= ly and abs(pt) <= lp and abs(r) <= lr and abs(sl) <= ls + 1e-9 and v not in out:
             out.append(v)
     return out
 
@@ -104,7 +119,7 @@ def targets(tray_model, handles_right, handles_left, variant: GraspVariant, foll
     """Grasp targets for ``variant`` from the perceived handle points (base frame)."""
     h = np.asarray(tray_model.handles.plus_x, float)
     g = np.asarray(tray_model.grasp.plus_x, float)
-    inward = abs(h[0]) - abs(g[0])
+    inward = abs(h[0]) - abs(g[0]) - variant.slide_m
     T_tray, yaw = tray_pose_from_handles(handles_right, handles_left, h[2])
     r, l = np.asarray(handles_right, float), np.asarray(handles_left, float)
     d = (l - r)[:2] / max(1e-9, np.linalg.norm((l - r)[:2]))
@@ -189,6 +204,13 @@ class SequenceChecker:
                 if used >= tries:
                     break
                 out = self._one(tg, q, T_l_pre, down_l, mirrored, seq, sc, gp)
+                if not out.ok and out.depth in (1, 3, 5) and gp.swivel_steps:  # an arm in collision: swing the elbows
+                    for qs in self.ar.swivel(q, T_r_pre, gp.swivel_rad, gp.swivel_steps):
+                        alt = self._one(tg, qs, T_l_pre, down_l, mirrored, seq, sc, gp)
+                        if (alt.ok, alt.depth, alt.score) > (out.ok, out.depth, out.score):
+                            out = alt
+                        if alt.ok:
+                            break
                 used += out.depth >= 6
                 feasible += [out] if out.ok else []
                 if (out.ok, out.depth, out.score) > (best.ok, best.depth, best.score):
@@ -233,9 +255,9 @@ class SequenceChecker:
                     break
         if hits:
             return fail(3, "ik", f"pre-grasp configuration of the two arms in collision ({', '.join(sorted(set(hits))[:3])})")
-        up = np.array([0.0, 0.0, seq.lift_m])
+        up, down = np.array([0.0, 0.0, seq.lift_m]), np.array([0.0, 0.0, -seq.place_m])
         lines, paths = [("approach", seq.approach_m * tg.approach_r, seq.approach_m * tg.approach_l),
-                        ("lift", up, up), ("place", -seq.place_m * up / seq.lift_m, -seq.place_m * up / seq.lift_m),
+                        ("lift", up, up), ("place", down, down),
                         ("retreat", -seq.retreat_m * tg.approach_r, -seq.retreat_m * tg.approach_l)], []
         a, b = q_r, q_l
         for what, d_r, d_l in lines:
@@ -284,9 +306,8 @@ def search(checker: SequenceChecker, tray_model, handles_right, handles_left, tr
     """Every grasp of the handle style's family at the scene's base pose: (the feasible one
     with the best score, or the one that got furthest; all verdicts)."""
     p = checker.p
-    style = K.STYLE_FOR_HANDLE[tray_model.handle_style]
     verdicts = []
-    for v in family(style, p.grasps):
+    for v in family(tray_model, p.grasps):
         tg = targets(tray_model, handles_right, handles_left, v, p.follow_tray_yaw)
         T_r_pre = K.offset_pose(tg.T_r, -p.sequence.approach_m * tg.approach_r)
         T_l_pre = K.offset_pose(tg.T_l, -p.sequence.approach_m * tg.approach_l)

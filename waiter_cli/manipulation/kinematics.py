@@ -242,6 +242,28 @@ class ArmModel:
             q, pe, re, _ = self._solve(goal, q, 30, 0.02, 5e-4, 5e-3, 0.3, saturate=True)
         return q if (pe < 5e-4 and re < 5e-3 and self.margin(q) >= self.margin(q0)) else q0
 
+    def swivel(self, q, T_goal, step: float = 0.2, steps: int = 2, margin: float = 0.05) -> list[np.ndarray]:
+        """``q`` moved along its self-motion (the elbow swinging about the shoulder-wrist
+        line, the ee kept at ``T_goal``) by +-``step`` rad of joint motion, up to ``steps``
+        times each way: nearest first, alternating sides; a step that loses the pose or
+        comes within ``margin`` of a limit ends that side."""
+        goal = self._se3(T_goal)
+        out: list[tuple[int, np.ndarray]] = []
+        for sign in (1.0, -1.0):
+            cur = np.asarray(q, dtype=float).copy()
+            for k in range(steps):
+                pin.computeJointJacobians(self.model, self.data, cur)
+                pin.framesForwardKinematics(self.model, self.data, cur)
+                J = pin.getFrameJacobian(self.model, self.data, self.fid, pin.LOCAL_WORLD_ALIGNED)
+                n = np.linalg.svd(J)[2][-1]
+                n = n if n[3] >= 0 else -n  # one sign along the branch (the elbow joint's share)
+                nxt, pe, re, _ = self._solve(goal, cur + sign * step * n, 30, 0.02, 5e-4, 5e-3, 0.3, saturate=True)
+                if not (pe < 5e-4 and re < 5e-3) or self.margin(nxt) < margin:
+                    break
+                out.append((k, nxt))
+                cur = nxt
+        return [q for _, q in sorted(out, key=lambda t: t[0])]
+
     def ik_solutions(self, T_goal, rng: np.random.Generator, seeds: int = 16, distinct: float = 0.25,
                      center_iters: int = 15, margin: float = 0.05, most: int = 6) -> list[np.ndarray]:
         """The distinct IK solutions (joint distance > ``distinct`` rad) reached from the zero

@@ -86,7 +86,8 @@ class Tolerances(Strict):
 class GraspParams(Strict):
     """The family of grasps tried per handle (``manipulation.grasps``): the style's nominal
     orientation turned by every combination of these offsets (deg) about the approach
-    frame's axes; ``search: false`` tries the nominal one only (the thesis)."""
+    frame's axes, and the grasp point slid along the handle by ``slide_m``, each within
+    what the handle allows; ``search: false`` tries the nominal one only (the thesis)."""
 
     search: bool = True
     yaw_deg: list[float] = Field(default_factory=lambda: [0.0],
@@ -95,6 +96,10 @@ class GraspParams(Strict):
                                    description="approach tilted down (+) about the horizontal across it")
     roll_deg: list[float] = Field(default_factory=lambda: [0.0, 4.0],
                                   description="gripper turned about its approach axis")
+    slide_m: list[float] = Field(default_factory=lambda: [0.0, 0.02], description=(
+        "grasp point moved outward (+) along the tray's long axis at both handles, within the tray's grasp_slide"))
+    slide_clearance_m: float = Field(0.01, ge=0, description=(
+        "a slide keeps this of the tray's grasp_slide to spare (perception and alignment error)"))
     ik_tries: int = Field(4, ge=1, description="IK solutions (random restarts) evaluated per grasp")
     ik_select: Literal["margin", "first"] = Field("margin", description=(
         "margin: the distinct solutions from ik_seeds seeds, moved along the arm's self-motion away from the "
@@ -105,6 +110,10 @@ class GraspParams(Strict):
     least_motion_share: float = Field(0.5, gt=0, le=1, description=(
         "among the feasible IK branches of a grasp, the one nearest the arms' current joints whose score is at least "
         "this share of the best (ik_select: margin; less arm motion: shorter plans and executions)"))
+    swivel_steps: int = Field(2, ge=0, description=(
+        "ik_select margin: an IK branch whose sequence collides is also tried with the elbows swung along the "
+        "arms' self-motion, up to this many steps each way (0: never)"))
+    swivel_rad: float = Field(0.2, gt=0, description="joint motion (rad) of one swivel step")
     ik_seeds: int = Field(16, ge=1, description="random IK seeds per pre-grasp pose (ik_select: margin)")
     min_joint_margin: float = Field(0.03, ge=0, description="rad every joint keeps from its limits along the sequence")
     joint_margin_ref: float = Field(0.30, gt=0, description="rad of joint-limit margin that counts as full margin")

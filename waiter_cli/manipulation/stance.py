@@ -126,7 +126,6 @@ def search(scene, params, rng: np.random.Generator, tray_model, right, left,
     distances = [round(float(d), 4) for d in np.arange(lo, hi + 1e-9, sp.distance_step_m)]
     distances.sort(key=lambda d: (abs(d - math.hypot(tray[0], tray[1])), d))  # the least motion first
     lateral = [0.0] + [float(v) for v in sp.lateral_m if v != 0.0]
-    style = G.K.STYLE_FOR_HANDLE[tray_model.handle_style]
     nominal = params.model_copy(update={"grasps": params.grasps.model_copy(update={"search": False})})
     blocked, failures, n, chosen, fragile, corner = {}, [], 0, None, [], ""
     for pr, lats in ((nominal, [0.0]), (params, lateral)):
@@ -134,7 +133,7 @@ def search(scene, params, rng: np.random.Generator, tray_model, right, left,
         feasible = []
         for lat in lats:
             for d in distances:
-                if pr is params and lat == 0.0 and len(G.family(style, params.grasps)) == 1:
+                if pr is params and lat == 0.0 and len(G.family(tray_model, params.grasps)) == 1:
                     continue  # the nominal round already did this
                 dx, dy, dyaw = stance_for(tray, d, lat)
                 world = compose(base_belief, dx, dy, dyaw)
