@@ -125,3 +125,24 @@ def test_saturated_cartesian_ik_solves_lines_that_stall_at_a_limit():
             assert np.all(b.path >= arm.lower - 1e-9) and np.all(b.path <= arm.upper + 1e-9)
             assert np.allclose(arm.fk(b.path[-1])[:3, 3], arm.fk(q)[:3, 3] + d, atol=1e-3)
     assert lost == 0 and sat >= plain + 3
+
+
+def test_subdivided_cartesian_steps_pass_fast_joints_and_stay_continuous():
+    """A step whose joints jump more than the threshold is retried in sub-steps: lines
+    that only had a fast joint (near a singularity or a limit) now pass, still continuous
+    (no step above the threshold) and ending on the goal; no line that passed is lost."""
+    arm = K.arm_model("right")
+    rng = np.random.default_rng(0)
+    plain = sub = 0
+    for _ in range(200):
+        q = rng.uniform(arm.lower, arm.upper)
+        d = rng.normal(size=3)
+        d = 0.06 * d / np.linalg.norm(d)
+        a = K.cartesian_path(arm, q, d, 0.005, 0.2, saturate=True)
+        b = K.cartesian_path(arm, q, d, 0.005, 0.2, saturate=True, subdivide=True)
+        plain, sub = plain + a.ok, sub + b.ok
+        assert b.ok or not a.ok
+        if b.ok:
+            assert np.max(np.abs(np.diff(b.path, axis=0))) <= 0.2 + 1e-9
+            assert np.allclose(arm.fk(b.path[-1])[:3, 3], arm.fk(q)[:3, 3] + d, atol=1e-3)
+    assert sub >= plain + 2

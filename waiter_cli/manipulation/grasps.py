@@ -172,12 +172,14 @@ class SequenceChecker:
 
     def _line(self, q_r, q_l, d_r, d_l, mirrored, what):
         mp = self.p.motion
-        cr = K.cartesian_path(self.ar, q_r, d_r, self.eef_step, mp.jump_threshold, saturate=mp.saturate)
+        cr = K.cartesian_path(self.ar, q_r, d_r, self.eef_step, mp.jump_threshold, saturate=mp.saturate,
+                              subdivide=mp.subdivide_jumps)
         if not cr.ok:
             return None, f"{what} (right arm): {cr.reason}, fraction {cr.fraction:.2f}"
         if mirrored:
             return _pair(cr.path, K.mirrored_path(cr.path)), ""
-        cl = K.cartesian_path(self.al, q_l, d_l, self.eef_step, mp.jump_threshold, saturate=mp.saturate)
+        cl = K.cartesian_path(self.al, q_l, d_l, self.eef_step, mp.jump_threshold, saturate=mp.saturate,
+                              subdivide=mp.subdivide_jumps)
         if not cl.ok:
             return None, f"{what} (left arm): {cl.reason}, fraction {cl.fraction:.2f}"
         return _pair(cr.path, cl.path), ""

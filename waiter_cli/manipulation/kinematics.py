@@ -354,12 +354,15 @@ class CartesianResult:
 
 
 def cartesian_path(arm: ArmModel, q_start, delta, eef_step: float = 0.005,
-                   jump_threshold: float = 0.15, pos_tol: float = 5e-4, saturate: bool = False) -> CartesianResult:
+                   jump_threshold: float = 0.15, pos_tol: float = 5e-4, saturate: bool = False,
+                   subdivide: bool = False) -> CartesianResult:
     """Straight line of the ee from FK(q_start) by ``delta`` (base frame, orientation kept):
     IK at every ``eef_step``, each seeded with the previous solution; stops (fraction < 1)
     if a step fails IK or any joint jumps more than ``jump_threshold`` rad. ``saturate``: a
     joint reaching its limit stops there and the others take up its share (plain clipped
-    DLS, like seeded KDL in MoveIt, stalls at the limit and the line fails part-way)."""
+    DLS, like seeded KDL in MoveIt, stalls at the limit and the line fails part-way).
+    ``subdivide``: a step that jumps is retried in sub-steps, and passes if none of them
+    jumps (a joint moving fast near a singularity or a limit, not a change of branch)."""
     q = np.asarray(q_start, dtype=float)
     T0 = arm.fk(q)
     delta = np.asarray(delta, dtype=float)
@@ -371,12 +374,32 @@ def cartesian_path(arm: ArmModel, q_start, delta, eef_step: float = 0.005,
         if not res.ok:
             return CartesianResult(False, np.array(path), (i - 1) / n, f"no IK at {100 * i / n:.0f}% of the line")
         jump = float(np.max(np.abs(res.q - q)))
-        if jump > jump_threshold:
-            return CartesianResult(False, np.array(path), (i - 1) / n,
-                                   f"joint jump {jump:.2f} rad > {jump_threshold} at {100 * i / n:.0f}% of the line")
+        if jump > jump_threshold:  # a fast joint (near a singularity or a limit) or a flip to another branch:
+            sub = _substeps(arm, q, T0, delta, i, n, jump_threshold, pos_tol, saturate) if subdivide else None
+            if sub is None:
+                return CartesianResult(False, np.array(path), (i - 1) / n,
+                                       f"joint jump {jump:.2f} rad > {jump_threshold} at {100 * i / n:.0f}% of the line")
+            path += sub
+            q = sub[-1]
+            continue
         q = res.q
         path.append(q.copy())
     return CartesianResult(True, np.array(path), 1.0)
+
+
+def _substeps(arm, q, T0, delta, i: int, n: int, jump_threshold: float, pos_tol: float, saturate: bool,
+              k: int = 4) -> list[np.ndarray] | None:
+    """Step ``i`` of the line in ``k`` sub-steps, each seeded with the last; None if one of
+    them still jumps more than ``jump_threshold`` (a change of branch, not a fast joint)."""
+    out = []
+    for j in range(1, k + 1):
+        res = arm.ik(offset_pose(T0, delta * (i - 1 + j / k) / n), q, None, iters=60, pos_tol=pos_tol,
+                     rot_tol=3e-3, saturate=saturate)
+        if not res.ok or float(np.max(np.abs(res.q - q))) > jump_threshold:
+            return None
+        q = res.q
+        out.append(q.copy())
+    return out
 
 
 def mirrored_path(path_right) -> np.ndarray:

@@ -46,8 +46,15 @@ class MotionParams(Strict):
     v_lin: float = Field(0.45, gt=0, description="end-effector linear limit m/s")
     free_speed_scale: float = Field(0.8, gt=0, le=1)
     cartesian_speed: float = Field(0.06, gt=0, description="m/s for approach/lift/place/retreat")
+    cartesian_qd_share: float = Field(0.5, gt=0, le=1, description=(
+        "approach/lift/place/retreat keep every joint below this share of qd_max: the arms' position motors "
+        "(velocity limit = qd_max) track a path planned at their limit with lag (measured: 0.05 rad on the "
+        "shoulder yaw at 0.96 rad/s, the gripper 13 mm below its approach line, into the tray's tab)"))
     eef_step: float = Field(0.005, gt=0)
     jump_threshold: float = Field(0.2, gt=0)
+    subdivide_jumps: bool = Field(True, description=(
+        "Cartesian IK: a step whose joints jump more than jump_threshold is retried in 4 sub-steps and kept if none "
+        "of them jumps (a fast joint, not a change of branch; false: the line fails there, like MoveIt)"))
     saturate: bool = Field(True, description=(
         "Cartesian IK: a joint reaching its limit stops there and the other joints take up its share "
         "(false: clipped DLS, which stalls at the limit, like seeded KDL)"))
@@ -192,7 +199,7 @@ PROFILES: dict[str, dict[str, Any]] = {
         "grasps": {"search": False, "min_joint_margin": 0.0, "ik_select": "first"},  # MoveIt checks the joint limits, no margin
         "mirror": "strict",
         "follow_tray_yaw": False,
-        "motion": {"eef_step": 0.01, "jump_threshold": 0.5, "saturate": False},
+        "motion": {"eef_step": 0.01, "jump_threshold": 0.5, "saturate": False, "subdivide_jumps": False},
         "sequence": {"place_m": 0.060, "place_until_contact": False},
         "tolerances": {"tilt_deg": 5.0},
     },

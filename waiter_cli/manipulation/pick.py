@@ -81,7 +81,7 @@ class PickPlace:
         ee = [np.array([self.ar.fk(q[:7])[:3, 3] for q in path14]),
               np.array([self.al.fk(q[7:])[:3, 3] for q in path14])]
         if cartesian:
-            return parameterise(path14, ee, mp.qd_max, min(mp.v_lin, mp.cartesian_speed))
+            return parameterise(path14, ee, mp.cartesian_qd_share * mp.qd_max, min(mp.v_lin, mp.cartesian_speed))
         return parameterise(path14, ee, mp.qd_max, mp.v_lin, speed_scale=mp.free_speed_scale)
 
     def _both(self, path_r, path_l=None) -> np.ndarray:
@@ -137,13 +137,15 @@ class PickPlace:
     def _cartesian(self, q_r, q_l, delta_r, what: str, delta_l=None) -> np.ndarray:
         mp = self.p.motion
         delta_r = np.asarray(delta_r, float)
-        cr = K.cartesian_path(self.ar, q_r, delta_r, mp.eef_step, mp.jump_threshold, saturate=mp.saturate)
+        cr = K.cartesian_path(self.ar, q_r, delta_r, mp.eef_step, mp.jump_threshold, saturate=mp.saturate,
+                              subdivide=mp.subdivide_jumps)
         if not cr.ok:
             raise Abort("cartesian_path", f"{what} (right arm): {cr.reason}, fraction {cr.fraction:.2f}")
         if self.mirrored:
             return self._both(cr.path)
         delta_l = delta_r.copy() if delta_l is None else np.asarray(delta_l, float)
-        cl = K.cartesian_path(self.al, q_l, delta_l, mp.eef_step, mp.jump_threshold, saturate=mp.saturate)
+        cl = K.cartesian_path(self.al, q_l, delta_l, mp.eef_step, mp.jump_threshold, saturate=mp.saturate,
+                              subdivide=mp.subdivide_jumps)
         if not cl.ok:
             raise Abort("cartesian_path", f"{what} (left arm): {cl.reason}, fraction {cl.fraction:.2f}")
         return self._both(cr.path, cl.path)

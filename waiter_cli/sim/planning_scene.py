@@ -142,8 +142,10 @@ class PlanningScene:
             if name in ignore:
                 continue
             pad = (padding or {}).get(name, 0.0)
-            cps = p.getClosestPoints(self.robot, body, self.margin + pad, physicsClientId=self.client) if pad > 0 \
-                else p.getContactPoints(self.robot, body, physicsClientId=self.client)
+            # closest points within the margin: the contact manifold (getContactPoints) holds
+            # only what its narrow phase kept, and missed a wrist 1.3 mm from the tray's wall
+            cps = p.getClosestPoints(self.robot, body, self.margin + pad, physicsClientId=self.client) \
+                if self.margin + pad > 0 else p.getContactPoints(self.robot, body, physicsClientId=self.client)
             for cp in cps:
                 if cp[8] < self.margin + pad:
                     hits.append(f"{self.link_name.get(cp[3], cp[3])}-{name}")
