@@ -86,3 +86,14 @@ def test_pick_then_place_on_the_shipped_scene_passes():
     assert 0.05 <= m["lift_height_m"] <= 0.08 and m["max_tilt_deg"] <= 3.0
     assert abs(m["final_height_err_mm"]) <= 5.0
     assert {"lift", "hold", "place", "release", "down"} <= set(log.monitor.stage)
+
+
+def test_a_bad_re_look_is_outvoted_by_the_prediction_and_another_look():
+    """The re-look's vote: of the odometry-carried estimate, the re-look and one more look
+    from another viewpoint, each handle is the one agreeing best with the other two."""
+    from waiter_cli.manipulation.skills import _most_agreeing
+
+    pred, bad, good = np.array([0.50, 0.27, 0.655]), np.array([0.522, 0.275, 0.654]), np.array([0.499, 0.276, 0.655])
+    for order in ([pred, bad, good], [bad, good, pred], [good, pred, bad]):
+        pick = _most_agreeing(order)
+        assert not np.array_equal(pick, bad) and np.linalg.norm(pick - good) < 0.007

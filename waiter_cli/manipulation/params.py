@@ -163,12 +163,18 @@ class AlignParams(Strict):
     residual_m: float = Field(0.006, gt=0, description="re-looked stance error that triggers one more correction")
     residual_deg: float = Field(1.0, gt=0)
     corrections: int = Field(1, ge=0)
+    relook_agree_m: float = Field(0.010, gt=0, description=(
+        "a re-looked handle further than this from the last estimate carried over by odometry gets one more look; "
+        "each handle is then the one of the three that agrees best with the other two"))
+    relook_shift_m: float = Field(0.06, ge=0, description=(
+        "that extra look aims this far further towards the doubtful handle (another viewpoint)"))
     relook_aim: bool = Field(True, description=(
         "re-look with the PTU aimed at where the tray centre should be after the drive (false: the first look's "
         "PTU, which after a drive towards a low table cuts the near handle off at the image border)"))
     segment_timeout_s: float = Field(20.0, gt=0, description="simulated s per segment before it is an align failure")
-    backoff_m: list[float] = Field(default_factory=lambda: [0.0, 0.08, 0.15],
-                                   description="turn this far before the stance and drive the rest straight, first collision-free wins")
+    backoff_m: list[float] = Field(default_factory=lambda: [0.0, 0.08, 0.15, 0.25, 0.35], description=(
+        "turn this far before the stance and drive the rest straight, first collision-free wins (a stance well "
+        "to the side of the start, close to the table: the base's corner sweeps into the table when it turns there)"))
     path_step_m: float = Field(0.02, gt=0, description="spacing of the base collision checks along the motion")
 
 

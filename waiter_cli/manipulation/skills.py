@@ -100,16 +100,33 @@ def align(sim, scene, params: ManipulationParams, rng: np.random.Generator, hand
                 break
         if segs is None:
             return Failure("align", f"every motion to the stance would bring the base against {', '.join(hits)}")
+        before = odom.pose
         why = driver.run(segs)
         m["align_drives"] = k + 1
         m["align_s"] = round(driver.time, 3)
         if why:
             return Failure("align", why)
         z = 0.5 * float(right[2] + left[2])  # the handles' height: the tray stays where it was
-        seen = look(np.array([st.distance, st.lateral, z]) if dp.relook_aim else None)
+        aim = np.array([st.distance, st.lateral, z]) if dp.relook_aim else None
+        seen = look(aim)
         if isinstance(seen, Failure):
             return Failure("align", f"re-look after driving: {seen.reason}")
-        right, left = (np.asarray(v, float) for v in seen)
+        # the last estimate carried over by odometry predicts this one; a handle that disagrees
+        # by more than relook_agree_m gets one more look, and each handle is the one of the three
+        # that agrees best with the other two (one bad fit among them is outvoted)
+        moved = S.relative(before, odom.pose)
+        pred = [S.in_frame(v[None, :], *moved)[0] for v in (right, left)]
+        seen = [np.asarray(v, float) for v in seen]
+        off = [float(np.linalg.norm(a - b)) for a, b in zip(seen, pred)]
+        if max(off) > dp.relook_agree_m:
+            m["relook_extra"] = m.get("relook_extra", 0) + 1
+            # from another viewpoint (the same one tends to repeat a bad fit): aimed towards the doubtful handle
+            doubt = pred[int(np.argmax(off))]
+            base = aim if aim is not None else np.array([st.distance, st.lateral, z])
+            again = look(base + dp.relook_shift_m * np.array([0.0, np.sign(doubt[1] - base[1]), 0.0]))
+            if not isinstance(again, Failure):
+                seen = [_most_agreeing([a, b, np.asarray(c, float)]) for a, b, c in zip(pred, seen, again)]
+        right, left = seen
         res = _residual(sim.tray_model, right, left, st.distance, st.lateral)
         m.update({"align_residual_x_mm": round(1000 * res[0], 2), "align_residual_y_mm": round(1000 * res[1], 2),
                   "align_residual_yaw_deg": round(math.degrees(res[2]), 3)})
@@ -120,6 +137,11 @@ def align(sim, scene, params: ManipulationParams, rng: np.random.Generator, hand
         res = (dx, dy, dyaw)
         goal = S.compose(odom.pose, dx, dy, dyaw)
     return Aligned(right, left, odom.pose, log, np.concatenate([st.check.q_r, st.check.q_l]))
+
+
+def _most_agreeing(points: list[np.ndarray]) -> np.ndarray:
+    """The one of the points with the smallest summed distance to the others."""
+    return min(points, key=lambda a: sum(float(np.linalg.norm(a - b)) for b in points))
 
 
 @dataclass
