@@ -266,6 +266,17 @@ class SequenceChecker:
             path, why = self._line(a, b, d_r, d_l, mirrored, what)
             if path is None:
                 return fail(4, "cartesian_path", why)
+            if what == "place" and seq.place_until_contact and seq.place_overtravel_m > 0:
+                # the guarded lowering is planned place_overtravel_m deeper (it stops at the
+                # table): that end must be reachable too; the retreat starts at the table
+                ext = np.array([0.0, 0.0, -seq.place_overtravel_m])
+                deeper, why = self._line(path[-1, :7], path[-1, 7:], ext, ext, mirrored, "place (overtravel)")
+                if deeper is None:
+                    return fail(4, "cartesian_path", why)
+                jm = min(self.ar.margin(deeper[:, :7]), self.al.margin(deeper[:, 7:]))
+                if jm < gp.min_joint_margin:
+                    return fail(6, "cartesian_path", f"the place's overtravel within {math.degrees(max(jm, 0)):.1f} deg "
+                                "of a joint limit")
             paths.append(path)
             a, b = path[-1, :7], path[-1, 7:]
         ok_a, bad = path_valid(sc.checker("both", padding=pad), paths[0], 0.02)
