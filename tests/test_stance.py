@@ -148,52 +148,61 @@ def test_ik_branch_search_reaches_tray2_on_a_065_m_table():
     assert good.check.terms["joint_margin_rad"] >= 0.03 and good.robust == 1
 
 
-def test_grasp_slid_along_the_tab_or_elbows_swung_keep_the_inner_arm_off_a_high_table():
-    """Tray1 on a 0.70 m table, 6.8 cm towards its right side and turned 11 deg: facing the
-    tray squarely, the left grasp point lies 4 cm in over the table top, and with the nominal
-    grasp (the middle of the free tab) the left arm meets the table at 0.48 and 0.50 m. The
-    family's grasp slid 2 cm outward along the tabs (within the tray's ``grasp_slide``)
-    clears it at 0.48 m; at 0.50 m so does swinging the elbows along the arms' self-motion
-    (``swivel_steps``). Tray2's fingers close across its bar: no slide in its family."""
+def _check_at(height, x, y, yaw_deg, distance, grasp_updates):
+    """The grasp search's verdict (per update of ``grasps``) for tray1 on the tray table at
+    ``height``, its centre at (x, y) turned ``yaw_deg``, from the stance ``distance`` in
+    front of it, square to it (ground-truth handles: this tests the kinematics)."""
     from test_manip_sim import ORIGIN, SMALL
 
     from waiter_cli.config.resolve import load_scenario
-    from waiter_cli.config.trays import tray_catalogue
     from waiter_cli.manipulation import grasps as G
 
-    p = ManipulationParams()
-    assert [v.slide_m for v in G.family(tray_catalogue()["tray1"], p.grasps)] == [0.0, 0.02]
-    assert {v.slide_m for v in G.family(tray_catalogue()["tray2"], p.grasps)} == {0.0}
     scen, world = load_scenario({"extends": "cafe_manipulation", "tray": {
-        "table_height": 0.70, "pose": {"x": 2.068, "y": 5.945, "yaw": math.radians(-11.0)},
+        "table_height": height, "pose": {"x": x, "y": y, "yaw": math.radians(yaw_deg)},
         "jitter": {"xy": 0.0, "yaw_deg": 0.0}}, "robot": {"start_jitter": {"xy": 0.0, "yaw_deg": 0.0}}, **SMALL}, ORIGIN)
     st = scen.robot.start
     belief = (st.x, st.y, st.yaw)
     with open_client() as client:
         sim = build_world(client, scen, world, None)
         h = sim.handles_in_base()
-    tray = S.tray_in_base(sim.tray_model, h["right"], h["left"])
     T_tray, _ = G.tray_pose_from_handles(h["right"], h["left"], float(sim.tray_model.handles.plus_x[2]))
+    dx, dy, dyaw = S.stance_for(S.tray_in_base(sim.tray_model, h["right"], h["left"]), distance, 0.0)
+    right, left = S.in_frame(h["right"], dx, dy, dyaw), S.in_frame(h["left"], dx, dy, dyaw)
+    p, out = ManipulationParams(), []
     ps = PlanningScene(world, belief)
-    out = {}
     try:
         ps.set_tray(sim.tray_model.urdf, ps.base_to_world(T_tray))
-        for d, name, g in ((0.48, "nominal", {"slide_m": [0.0], "swivel_steps": 0}), (0.48, "slide", {"swivel_steps": 0}),
-                           (0.50, "nominal", {"slide_m": [0.0], "swivel_steps": 0}), (0.50, "swivel", {"slide_m": [0.0]})):
-            dx, dy, dyaw = S.stance_for(tray, d, 0.0)
-            ps.set_base_pose(*S.compose(belief, dx, dy, dyaw))
-            right, left = S.in_frame(h["right"], dx, dy, dyaw), S.in_frame(h["left"], dx, dy, dyaw)
+        ps.set_base_pose(*S.compose(belief, dx, dy, dyaw))
+        for g in grasp_updates:
             q = p.model_copy(update={"grasps": p.grasps.model_copy(update=g)})
             ck = G.SequenceChecker(ps, q, np.random.default_rng(3), eef_step=p.stance.cartesian_step_m)
-            out[d, name], _ = G.search(ck, sim.tray_model, right, left, p.stance.ik_tries)
-            ps.set_base_pose(*belief)
+            out.append(G.search(ck, sim.tray_model, right, left, p.stance.ik_tries)[0])
     finally:
         ps.close()
-    for d in (0.48, 0.50):
-        c = out[d, "nominal"]
-        assert not c.ok and "collides" in c.reason and "left_arm" in c.reason, c.reason
-    assert out[0.48, "slide"].ok and out[0.48, "slide"].targets.variant.slide_m == 0.02, out[0.48, "slide"].reason
-    assert out[0.50, "swivel"].ok and out[0.50, "swivel"].targets.variant.slide_m == 0.0, out[0.50, "swivel"].reason
-    g0 = G.targets(sim.tray_model, h["right"], h["left"], G.GraspVariant("horizontal")).T_r[:3, 3]
-    g2 = G.targets(sim.tray_model, h["right"], h["left"], G.GraspVariant("horizontal", slide_m=0.02)).T_r[:3, 3]
+    return sim.tray_model, right, left, out
+
+
+def test_grasp_slid_along_the_tab_or_elbows_swung_keep_the_inner_arm_off_the_table():
+    """Facing the tray squarely with one grasp point in over a small table's top, the
+    nominal grasp (the middle of the free tab, the branch centred for joint margin) puts the
+    inner arm on the table. Tray1 6.8 cm to the right on a 0.70 m table, turned -11 deg:
+    the grasp slid 2 cm outward along the tabs (within the tray's ``grasp_slide``) clears
+    it. Tray1 7.4 cm to the left on a 0.60 m table, turned 8.7 deg: swinging the elbows
+    along the arms' self-motion (``swivel_steps``) clears it. Tray2's fingers close across
+    its bar: no slide in its family."""
+    from waiter_cli.config.trays import tray_catalogue
+    from waiter_cli.manipulation import grasps as G
+
+    gp = ManipulationParams().grasps
+    assert [v.slide_m for v in G.family(tray_catalogue()["tray1"], gp)] == [0.0, 0.02]
+    assert {v.slide_m for v in G.family(tray_catalogue()["tray2"], gp)} == {0.0}
+    nominal = {"slide_m": [0.0], "swivel_steps": 0}
+    tm, right, left, (c0, c1) = _check_at(0.70, 2.068, 5.945, -11.0, 0.48, (nominal, {"swivel_steps": 0}))
+    assert not c0.ok and "collides" in c0.reason and "left_arm" in c0.reason, c0.reason
+    assert c1.ok and c1.targets.variant.slide_m == 0.02, c1.reason
+    g0 = G.targets(tm, right, left, G.GraspVariant("horizontal")).T_r[:3, 3]
+    g2 = G.targets(tm, right, left, G.GraspVariant("horizontal", slide_m=0.02)).T_r[:3, 3]
     assert abs(np.linalg.norm(g2 - g0) - 0.02) < 1e-6 and g2[1] < g0[1]  # the right grasp 2 cm further right
+    _, _, _, (c0, c1) = _check_at(0.60, 1.926, 5.95, 8.7, 0.48, (nominal, {"slide_m": [0.0]}))
+    assert not c0.ok, c0
+    assert c1.ok and c1.targets.variant.slide_m == 0.0, c1.reason
