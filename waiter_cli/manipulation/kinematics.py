@@ -5,11 +5,9 @@
   with joint limits and seeded restarts.
 * Grasp orientations: ``GRASP_ROT['horizontal']`` is the thesis's right-arm grasp
   (quaternion xyzw (-0.00028, 0.70711, -0.00028, 0.70711): approach +x, fingers closing
-  vertically); ``GRASP_ROT['top_down']`` points the gripper down with the fingers closing
-  along base y (across a bar running along x, used for tray2's bridge handles).
-* ``mirror_joints`` / ``mirror_valid``: the thesis mirror method and its validity check.
-* ``cartesian_path``: a straight-line end-effector path by interpolated IK with a maximum
-  joint jump (MoveIt's eef_step / jump_threshold).
+  vertically); ``GRASP_ROT['bridge']`` takes tray2's bar along its length, fingers across it.
+* ``mirror_joints`` / ``mirror_valid``: the thesis mirror method and its validity check;
+  ``cartesian_path``: a straight ee line by interpolated IK (MoveIt's eef_step / jump_threshold).
 """
 
 from __future__ import annotations
@@ -243,10 +241,8 @@ class ArmModel:
         return q if (pe < 5e-4 and re < 5e-3 and self.margin(q) >= self.margin(q0)) else q0
 
     def swivel(self, q, T_goal, step: float = 0.2, steps: int = 2, margin: float = 0.05) -> list[np.ndarray]:
-        """``q`` moved along its self-motion (the elbow swinging about the shoulder-wrist
-        line, the ee kept at ``T_goal``) by +-``step`` rad of joint motion, up to ``steps``
-        times each way: nearest first, alternating sides; a step that loses the pose or
-        comes within ``margin`` of a limit ends that side."""
+        """``q`` swung along its self-motion (the ee kept at ``T_goal``) by +-``step`` rad, up to ``steps``
+        times each way, nearest first; a step losing the pose or within ``margin`` of a limit ends that side."""
         goal = self._se3(T_goal)
         out: list[tuple[int, np.ndarray]] = []
         for sign in (1.0, -1.0):
@@ -285,7 +281,6 @@ class ArmModel:
                     break
         out = [self.center(q, T_goal, center_iters) for q in found]
         return sorted(out, key=self.margin, reverse=True)
-
 
 
 def manipulability(arm: ArmModel, q) -> float:
@@ -389,12 +384,11 @@ def cartesian_path(arm: ArmModel, q_start, delta, eef_step: float = 0.005,
 
 def _substeps(arm, q, T0, delta, i: int, n: int, jump_threshold: float, pos_tol: float, saturate: bool,
               k: int = 4) -> list[np.ndarray] | None:
-    """Step ``i`` of the line in ``k`` sub-steps, each seeded with the last; None if one of
-    them still jumps more than ``jump_threshold`` (a change of branch, not a fast joint)."""
+    """Step ``i`` of the line in ``k`` sub-steps; None if one still jumps (a change of branch)."""
     out = []
     for j in range(1, k + 1):
-        res = arm.ik(offset_pose(T0, delta * (i - 1 + j / k) / n), q, None, iters=60, pos_tol=pos_tol,
-                     rot_tol=3e-3, saturate=saturate)
+        T = offset_pose(T0, delta * (i - 1 + j / k) / n)
+        res = arm.ik(T, q, None, iters=60, pos_tol=pos_tol, rot_tol=3e-3, saturate=saturate)
         if not res.ok or float(np.max(np.abs(res.q - q))) > jump_threshold:
             return None
         q = res.q
