@@ -275,8 +275,8 @@ class SequenceChecker:
                     return fail(4, "cartesian_path", why)
                 jm = min(self.ar.margin(deeper[:, :7]), self.al.margin(deeper[:, 7:]))
                 if jm < gp.min_joint_margin:
-                    return fail(6, "cartesian_path", f"the place's overtravel within {math.degrees(max(jm, 0)):.1f} deg "
-                                "of a joint limit")
+                    return fail(6, "cartesian_path", f"{_tightest(self, [deeper], ['place overtravel'])} within "
+                                f"{math.degrees(max(jm, 0)):.1f} deg of its limit")
             paths.append(path)
             a, b = path[-1, :7], path[-1, 7:]
         ok_a, bad = path_valid(sc.checker("both", padding=pad), paths[0], 0.02)
