@@ -195,7 +195,8 @@ def test_grasp_slid_along_the_tab_or_elbows_swung_keep_the_inner_arm_off_the_tab
 
     gp = ManipulationParams().grasps
     assert [v.slide_m for v in G.family(tray_catalogue()["tray1"], gp)] == [0.0, 0.02]
-    assert {v.slide_m for v in G.family(tray_catalogue()["tray2"], gp)} == {0.0}
+    tray2 = G.family(tray_catalogue()["tray2"], gp)
+    assert {v.slide_m for v in tray2} == {0.0} and len(tray2) == 4  # its pitch/roll variants are kept
     nominal = {"slide_m": [0.0], "swivel_steps": 0}
     tm, right, left, (c0, c1) = _check_at(0.70, 2.068, 5.945, -11.0, 0.48, (nominal, {"swivel_steps": 0}))
     assert not c0.ok and "collides" in c0.reason and "left_arm" in c0.reason, c0.reason

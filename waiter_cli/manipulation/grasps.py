@@ -82,7 +82,7 @@ def family(tray_model, gp) -> list[GraspVariant]:
     out = [GraspVariant(style)]
     for sl, y, pt, r in itertools.product(gp.slide_m, gp.yaw_deg, gp.pitch_deg, gp.roll_deg):
         v = GraspVariant(style, float(y), float(pt), float(r), float(sl))
-        if abs(y) <= ly and abs(pt) <= lp and abs(r) <= lr and abs(sl) <= ls + 1e-9 and v not in out:
+        if abs(y) <= ly and abs(pt) <= lp and abs(r) <= lr and (sl == 0 or abs(sl) <= ls + 1e-9) and v not in out:
             out.append(v)
     return out
 
