@@ -107,7 +107,8 @@ def align(sim, scene, params: ManipulationParams, rng: np.random.Generator, hand
         if why:
             return Failure("align", why)
         z = 0.5 * float(right[2] + left[2])  # the handles' height: the tray stays where it was
-        aim = np.array([st.distance, st.lateral, z]) if dp.relook_aim else None
+        centre = np.array([st.distance, st.lateral, z])  # where the tray centre should now be
+        aim = centre if dp.relook_aim else None
         seen = look(aim)
         if isinstance(seen, Failure):
             return Failure("align", f"re-look after driving: {seen.reason}")
@@ -122,8 +123,7 @@ def align(sim, scene, params: ManipulationParams, rng: np.random.Generator, hand
             m["relook_extra"] = m.get("relook_extra", 0) + 1
             # from another viewpoint (the same one tends to repeat a bad fit): aimed towards the doubtful handle
             doubt = pred[int(np.argmax(off))]
-            base = aim if aim is not None else np.array([st.distance, st.lateral, z])
-            again = look(base + dp.relook_shift_m * np.array([0.0, np.sign(doubt[1] - base[1]), 0.0]))
+            again = look(centre + dp.relook_shift_m * np.array([0.0, np.sign(doubt[1] - centre[1]), 0.0]))
             if not isinstance(again, Failure):
                 seen = [_most_agreeing([a, b, np.asarray(c, float)]) for a, b, c in zip(pred, seen, again)]
         right, left = seen

@@ -127,13 +127,14 @@ def search(scene, params, rng: np.random.Generator, tray_model, right, left,
     distances.sort(key=lambda d: (abs(d - math.hypot(tray[0], tray[1])), d))  # the least motion first
     lateral = [0.0] + [float(v) for v in sp.lateral_m if v != 0.0]
     nominal = params.model_copy(update={"grasps": params.grasps.model_copy(update={"search": False})})
+    nominal_only = len(G.family(tray_model, params.grasps)) == 1  # the family round would repeat the nominal one
     blocked, failures, n, chosen, fragile, corner = {}, [], 0, None, [], ""
     for pr, lats in ((nominal, [0.0]), (params, lateral)):
         checker.p = pr
         feasible = []
         for lat in lats:
             for d in distances:
-                if pr is params and lat == 0.0 and len(G.family(tray_model, params.grasps)) == 1:
+                if pr is params and lat == 0.0 and nominal_only:
                     continue  # the nominal round already did this
                 dx, dy, dyaw = stance_for(tray, d, lat)
                 world = compose(base_belief, dx, dy, dyaw)
