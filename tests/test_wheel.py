@@ -2,8 +2,9 @@
 
 Builds the wheel from a copy of the source tree (the symlinks under ``waiter_cli/_data/``
 kept as links, as git checks them out), installs it with ``--no-deps`` into a fresh venv that
-sees this environment's numpy, pybullet, ... (``--system-site-packages``) but imports waiter
-from the venv, and runs ``waiter list`` and a 2-trial perception campaign from an empty folder.
+sees the running interpreter's numpy, pybullet, ... (a ``.pth`` file naming its site-packages,
+which works inside a venv too, unlike ``--system-site-packages``) but not its editable install
+of waiter, and runs ``waiter list`` and a 2-trial perception campaign from an empty folder.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import csv
 import os
 import shutil
+import site
 import subprocess
 import sys
 import zipfile
@@ -57,6 +59,24 @@ def build_wheel(tmp_path: Path) -> Path:
     return wheel
 
 
+def see_running_packages(py: Path) -> None:
+    """Make the venv of ``py`` import what the running interpreter's site-packages hold: a
+    ``.pth`` naming those folders (sorted first, so the copied ``.pth`` files below find their
+    modules), and copies of their ``.pth`` files (e.g. cmeel's, which puts pinocchio on the
+    path) except the editable install of waiter, which must not shadow the wheel."""
+    inner = Path(sh(py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])", cwd=py.parent).strip())
+    outer = [d for d in site.getsitepackages() + ([site.getusersitepackages()] if site.ENABLE_USER_SITE else [])
+             if Path(d).is_dir() and Path(d).resolve() != inner.resolve()]
+    (inner / "00-running-site-packages.pth").write_text("".join(f"{d}\n" for d in outer))
+    for d in outer:
+        for pth in sorted(Path(d).glob("*.pth")):
+            text = pth.read_text(errors="replace")
+            if pth.name.startswith("__editable__") or str(REPO_ROOT) in text or pth.name == "easy-install.pth":
+                continue
+            if not (inner / pth.name).exists():
+                shutil.copy2(pth, inner / pth.name)
+
+
 def test_wheel_installs_and_runs_a_campaign_from_an_empty_folder(tmp_path):
     wheel = build_wheel(tmp_path)
     names = set(zipfile.ZipFile(wheel).namelist())
@@ -64,8 +84,9 @@ def test_wheel_installs_and_runs_a_campaign_from_an_empty_folder(tmp_path):
     assert not missing, f"not in the wheel: {missing}"
 
     venv = tmp_path / "venv"
-    sh(sys.executable, "-m", "venv", "--system-site-packages", "--without-pip", venv, cwd=tmp_path)
+    sh(sys.executable, "-m", "venv", "--without-pip", venv, cwd=tmp_path)
     py = venv / "bin" / "python"
+    see_running_packages(py)
     sh(sys.executable, "-m", "pip", "--python", py, "install", "-q", "--no-deps", "--no-index", "--ignore-installed",
        wheel, cwd=tmp_path)
 
