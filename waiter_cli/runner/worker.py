@@ -73,15 +73,19 @@ def error_row(trial: int, seed: int, stage: str, reason: str, wall_s: float = 0.
     return make_row(trial, seed, TrialResult("error", {}, stage, reason), wall_s)
 
 
-def run_one(resolved, trial: int, gui: bool = False) -> tuple[dict, dict]:
-    """Run trial ``trial``; never raises for the trial's own exceptions (they become an error row)."""
+def run_one(resolved, trial: int, gui: bool = False, record: bool | None = None) -> tuple[dict, dict]:
+    """Run trial ``trial``; never raises for the trial's own exceptions (they become an error row).
+    ``record``: its motion in the artifacts (``sim.recorder``); default: for the kept trials."""
     from waiter_cli.campaigns.registry import get_kind
+    from waiter_cli.sim.recorder import recording
 
     seed = resolved.campaign.seed
     kind = get_kind(resolved.campaign.kind)
     t0 = time.perf_counter()
     try:
-        result = kind.run_trial(TrialContext(trial, seed, resolved, gui=gui))
+        with recording(trial < resolved.campaign.keep_artifacts if record is None else record) as rec:
+            result = kind.run_trial(TrialContext(trial, seed, resolved, gui=gui))
+        result.artifacts = {**result.artifacts, **rec.arrays()}
     except Exception as exc:  # a trial's failure to run is data, not a crash of the campaign
         tb = traceback.extract_tb(exc.__traceback__)
         where = f" at {os.path.basename(tb[-1].filename)}:{tb[-1].lineno}" if tb else ""

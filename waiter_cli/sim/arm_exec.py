@@ -140,6 +140,7 @@ class Executor:
         if self.holding and self.hold_iterations:
             saved = p.getPhysicsEngineParameters(physicsClientId=self.client)["numSolverIterations"]
             p.setPhysicsEngineParameter(numSolverIterations=self.hold_iterations, physicsClientId=self.client)
+        self.sim.stage = stage  # for the recording
         try:
             for _ in range(n):
                 self.sim.step(1)  # with the sim's per-step mechanisms (the finger linkage)

@@ -137,14 +137,19 @@ class SimWorld:
     # mechanisms that act at every physics step whoever steps (e.g. the gripper's finger
     # linkage, ``arm_exec.Executor.prepare_grippers``): name -> callable run before each step
     pre_step: dict = field(default_factory=dict)
+    # observers called after each physics step (read-only, e.g. ``sim.recorder.Recorder``)
+    post_step: dict = field(default_factory=dict)
+    stage: str = ""   # what the trial is doing now (a pick stage, a BT leaf), for recordings
 
     # ---------------------------------------------------------------- stepping
     def step(self, n: int = 1) -> None:
-        hooks = tuple(self.pre_step.values())
+        hooks, after = tuple(self.pre_step.values()), tuple(self.post_step.values())
         for _ in range(int(n)):
             for h in hooks:
                 h()
             p.stepSimulation(physicsClientId=self.client)
+            for h in after:
+                h()
 
     def step_seconds(self, seconds: float) -> int:
         n = int(round(seconds / self.scenario.physics.timestep))
@@ -278,6 +283,10 @@ def build_world(client: int, scenario: Scenario, world: World, rng: np.random.Ge
         sim.tray_id, sim.tray_model, sim.tray_start = tray_id, info, tray_start
     sim.names = {bid: name for name, bid in bodies.items()}
     sim.names[robot.body] = "robot"
+    from waiter_cli.sim.recorder import active
+
+    if active() is not None:  # the trial's motion is recorded from here (waiter replay)
+        active().attach(sim)
     if settle and scenario.physics.settle_s > 0:
         sim.step_seconds(scenario.physics.settle_s)
     return sim

@@ -88,6 +88,7 @@ class Manipulation(CampaignKind):
         log = ArmLog()
         with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
             sim = build_world(client, scen, world, ctx.rng("placement"))
+            sim.stage = "perceive"  # for the recording (the pick's stages: the executor's)
             sensed = perceive(ctx, sim, scen.sensors.camera, pipe, p.ptu.pan, p.ptu.tilt, p.ptu_settle_s)
             actual = sim.handles_in_base()
             m["perception_s"] = round(time.perf_counter() - t0, 4)
@@ -106,6 +107,7 @@ class Manipulation(CampaignKind):
                 scene.set_base_pose(st.x, st.y, st.yaw)  # where the robot believes it is: no localisation here
                 look = lambda aim: _relook(ctx, sim, scen, pipe, p, aim)  # noqa: E731
                 t1 = time.perf_counter()
+                sim.stage = "align"
                 res = align(sim, scene, p, ctx.rng("align"), est.right, est.left, (st.x, st.y, st.yaw), look, log)
                 m["align_wall_s"] = round(time.perf_counter() - t1, 4)
                 if not failed(res):

@@ -53,6 +53,7 @@ class Perception(CampaignKind):
         t0 = time.perf_counter()
         with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
             sim = build_world(client, scen, world, ctx.rng("placement"))
+            sim.stage = "perceive"  # for the recording
             setup_s = time.perf_counter() - t0
             sensed = look_and_locate(ctx, sim, scen.sensors.camera, p.pipeline, p.ptu.pan, p.ptu.tilt,
                                      p.ptu_settle_s)
