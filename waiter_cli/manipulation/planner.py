@@ -5,6 +5,15 @@ a collision-free joint path with RRTConnect (default), PRM*, RRT* or BIT*, simpl
 and returns a ``PlanResult`` (waypoints, planning and simplification time, path length);
 ``path_valid(is_valid, path, max_step)`` re-checks a path densely.
 
+OMPL's motion check and the dense re-check agree: OMPL's own discrete motion validator
+checks a segment at an L2 step of ``resolution / maximum extent`` x the extent (=
+``resolution`` rad over all joints), the re-check at ``densify``'s points (no joint moving
+more than ``resolution`` between two); the two sets of points differ, so a path OMPL
+accepted could touch an obstacle at a re-check point (a shortcut of the simplifier grazing
+a link). ``plan`` therefore gives OMPL a motion validator (``ReCheckValidator``) that checks
+both sets: a path OMPL returns passes ``path_valid(is_valid, path, resolution)``, and where
+the re-check would not have failed OMPL decides exactly as its own validator did.
+
 OMPL's global RNG can only be seeded before any OMPL RNG exists in the process:
 ``seed_ompl(seed)`` must be the first OMPL call of a process (the manipulation kind runs
 every trial in a fresh process, ``fresh_process = True``). For the asymptotically optimal
@@ -45,6 +54,59 @@ class PlanResult:
     simplify_s: float = 0.0
     length: float = 0.0          # joint-space length (rad) of the simplified path
     reason: str = ""
+    segment_fraction: float = 0.0  # OMPL's state validity checking resolution (fraction of the extent)
+    max_extent: float = 0.0        # the state space's maximum extent (rad, L2)
+    check_step: float = 0.0        # the largest per-joint step between checked points OMPL's motions had
+
+
+def _validator_class():
+    """The ``ReCheckValidator`` class (built here: OMPL is imported inside functions)."""
+    from ompl import base as ob
+
+    class ReCheckValidator(ob.MotionValidator):
+        """OMPL's motion check: the points OMPL's discrete validator checks (L2 step
+        ``segment length``, ``validSegmentCount`` of the space) and the dense re-check's
+        (``densify(.., max_step)``), the end state first."""
+
+        def __init__(self, si, is_valid, n: int, max_step: float):
+            super().__init__(si)
+            self.space, self.is_valid, self.n, self.max_step = si.getStateSpace(), is_valid, n, max_step
+            self.check_step = 0.0
+
+        def checkMotion(self, s1, s2) -> bool:
+            a = np.array([s1[i] for i in range(self.n)])
+            b = np.array([s2[i] for i in range(self.n)])
+            if not self.is_valid(b):
+                return False
+            nd = int(self.space.validSegmentCount(s1, s2))
+            k = motion_steps(a, b, self.max_step)
+            self.check_step = max(self.check_step, float(np.max(np.abs(b - a))) / k)
+            for j in _bisection_order(nd)[:-1]:  # OMPL's own points (without the end)
+                if not self.is_valid(a + (b - a) * (j / nd)):
+                    return False
+            return all(self.is_valid(a + (b - a) * (j / k)) for j in _bisection_order(k)[:-1])
+
+    return ReCheckValidator
+
+
+def _bisection_order(k: int) -> list[int]:
+    """1..k, the end first, then the midpoints of ever finer halvings (collisions are found
+    early, as OMPL's validator does); the end is last in the list."""
+    order, seen, stride = [], {0, k}, 1
+    while stride * 2 <= k:
+        stride *= 2
+    while stride >= 1:
+        for j in range(stride, k, stride):
+            if j not in seen:
+                seen.add(j)
+                order.append(j)
+        stride //= 2
+    return order + [k]
+
+
+def motion_steps(a, b, max_step: float) -> int:
+    """Sub-steps of the segment a -> b so that no joint moves more than ``max_step`` rad."""
+    return max(1, int(np.ceil(np.max(np.abs(np.asarray(b, float) - np.asarray(a, float))) / max_step)))
 
 
 def path_length(path) -> float:
@@ -58,8 +120,11 @@ def plan(start, goal, lower, upper, is_valid, planner: str = "RRTConnect", time_
     """Plan from ``start`` to ``goal`` (n joint values each) inside [lower, upper].
 
     ``is_valid(q) -> bool`` is the collision check; ``resolution`` is the joint-space step
-    (rad) between motion-validation checks (converted to OMPL's fraction of the space's
-    maximum extent; a fraction alone would be ~16x coarser in 14-D).
+    (rad) between motion-validation checks: OMPL's fraction of the space's maximum extent is
+    ``resolution / extent`` (its L2 step over all joints is ``resolution``; a fixed fraction
+    would be ~16x coarser in 14-D), and its motion validator also checks the dense re-check's
+    points (no joint moving more than ``resolution``), so the path returned passes
+    ``path_valid(is_valid, path, resolution)``.
     """
     from ompl import base as ob, geometric as og
 
@@ -87,7 +152,10 @@ def plan(start, goal, lower, upper, is_valid, planner: str = "RRTConnect", time_
 
     ss.setStateValidityChecker(check)
     si = ss.getSpaceInformation()
-    si.setStateValidityCheckingResolution(min(0.5, resolution / space.getMaximumExtent()))
+    extent = space.getMaximumExtent()
+    si.setStateValidityCheckingResolution(min(0.5, resolution / extent))
+    validator = _validator_class()(si, is_valid, n, resolution)
+    si.setMotionValidator(validator)
     st, gl = space.allocState(), space.allocState()
     for i in range(n):
         st[i], gl[i] = float(start[i]), float(goal[i])
@@ -106,8 +174,10 @@ def plan(start, goal, lower, upper, is_valid, planner: str = "RRTConnect", time_
     t0 = time.perf_counter()
     solved = ss.solve(time_limit)
     plan_s = time.perf_counter() - t0
+    checked = {"segment_fraction": si.getStateValidityCheckingResolution(), "max_extent": extent}
     if not solved or not ss.haveExactSolutionPath():
-        return PlanResult(False, planner=planner, plan_s=plan_s, reason=f"{planner}: no path within {time_limit:.1f} s")
+        return PlanResult(False, planner=planner, plan_s=plan_s, reason=f"{planner}: no path within {time_limit:.1f} s",
+                          **checked, check_step=validator.check_step)
     t1 = time.perf_counter()
     if simplify:
         ss.simplifySolution()
@@ -115,7 +185,8 @@ def plan(start, goal, lower, upper, is_valid, planner: str = "RRTConnect", time_
     gp = ss.getSolutionPath()
     pts = np.array([[gp.getState(k)[i] for i in range(n)] for k in range(gp.getStateCount())])
     pts[0], pts[-1] = start, goal
-    return PlanResult(True, pts, planner, plan_s, simplify_s, path_length(pts))
+    return PlanResult(True, pts, planner, plan_s, simplify_s, path_length(pts), **checked,
+                      check_step=validator.check_step)
 
 
 def densify(path, max_step: float = 0.02) -> np.ndarray:
@@ -123,7 +194,7 @@ def densify(path, max_step: float = 0.02) -> np.ndarray:
     path = np.asarray(path, float)
     out = [path[0]]
     for a, b in zip(path[:-1], path[1:]):
-        k = max(1, int(np.ceil(np.max(np.abs(b - a)) / max_step)))
+        k = motion_steps(a, b, max_step)
         out.extend(a + (b - a) * (j / k) for j in range(1, k + 1))
     return np.array(out)
 
