@@ -67,6 +67,36 @@ class Campaign:
     def column(self, key: str, where=None) -> list[str]:
         return [r.get(key, "") for r in self.rows if where is None or where(r)]
 
+    @property
+    def configurations(self) -> dict[str, int]:
+        """The campaign's configurations and their trial counts (campaign.yaml's resolved
+        ``params.configurations``), in order; {} for a kind without configurations."""
+        confs = (self.resolved.get("params") or {}).get("configurations") or []
+        return {str(c["name"]): int(c.get("trials") or 0) for c in confs if isinstance(c, dict) and "name" in c}
+
+    @property
+    def configurations_run(self) -> list[str]:
+        """The configurations with at least one trial in trials.csv, in the campaign's order."""
+        seen = {r.get("configuration") for r in self.rows}
+        return [name for name in self.configurations if name in seen] + \
+            sorted(str(n) for n in seen - set(self.configurations) - {None, ""})
+
+    @property
+    def full_trials(self) -> int | None:
+        """The campaign's full trial count: the sum of its configurations' trials, else the
+        trials planned (summary.json, else campaign.yaml)."""
+        if self.configurations:
+            return sum(self.configurations.values())
+        planned = (self.summary or {}).get("trials", self.campaign.get("trials"))
+        return int(planned) if isinstance(planned, (int, float)) else None
+
+    @property
+    def partial(self) -> str | None:
+        """``"partial (k of n trials)"`` when fewer trials finished than the campaign's full count, else None."""
+        k = (self.summary or {}).get("finished", len(self.rows))
+        n = self.full_trials
+        return f"partial ({k} of {n} trials)" if isinstance(k, int) and n is not None and k < n else None
+
 
 def load_campaign(d: Path, root: Path) -> Campaign | None:
     try:

@@ -65,6 +65,16 @@ def provenance_table(c: Campaign) -> Table:
     return Table(["provenance", ""], rows, "Provenance:", align=["l", "l"], notes=notes, fold=True)
 
 
+def _partial(c: Campaign) -> str:
+    """"; **partial (k of n trials)**, ..." for a run short of its campaign's full count, else ""."""
+    if not c.partial:
+        return ""
+    confs = ", ".join(f"{name} {n}" for name, n in c.configurations.items())
+    held = f": the campaign's configurations hold {confs}" if confs else ""
+    ran = f"; ran {', '.join(c.configurations_run)}" if c.configurations_run else ""
+    return f"; **{c.partial}**{held}{ran}"
+
+
 def campaign_section(c: Campaign, level: int = 2) -> list[Block]:
     """One campaign: heading, what ran, counts, tables, failures, plots and provenance."""
     rel = c.rel.as_posix()
@@ -80,7 +90,7 @@ def campaign_section(c: Campaign, level: int = 2) -> list[Block]:
                       provenance_table(c)]
     tables = campaign_tables(c)
     doc += [Paragraph(f"**{s['pass']} pass, {s['fail']} fail, {s['error']} error** "
-                      f"of {s['finished']} finished trials ({s['trials']} planned)"), *tables]
+                      f"of {s['finished']} finished trials ({s['trials']} planned){_partial(c)}"), *tables]
     listed = any(isinstance(b, Paragraph) and b.text == "Failed trials:" for b in tables)
     if s.get("failures") and not listed:  # the kind's own list of failed trials is enough
         doc += [Paragraph("Failures:"), Bullets([f"{k} ({v})" for k, v in s["failures"].items()])]

@@ -31,6 +31,17 @@ class Measure:
     label: str
     thesis: Value
     ours: Callable[[Campaign], Value]
+    only: tuple | None = None  # the configurations a campaign must have run for this row (a combined row)
+    needs: str | None = None  # the configuration a campaign must have run for this row ("not run" else)
+
+    def cell(self, c: Campaign) -> list[str]:
+        """The campaign's value and verdict for this row ("" when the row is another run's combination)."""
+        if self.only is not None and run_key(c) != self.only:
+            return ["", ""]
+        if self.needs is not None and c.configurations and self.needs not in c.configurations_run:
+            return [NOT_RUN, ""]
+        v = self.ours(c)
+        return [self.text(v, len(c.rows)), self.verdict(v).text()]
 
     @property
     def is_rate(self) -> bool:
@@ -50,7 +61,7 @@ class ThesisTable:
     title: str
     kind: str
     profiles: tuple[str, str]  # waiter's default profile, the thesis's
-    measures: Callable[[], list[Measure]]
+    measures: Callable[[list[Campaign]], list[Measure]]  # given the compared campaigns
 
     @property
     def label(self) -> str:
@@ -84,7 +95,48 @@ def _thesis(name: str) -> list[dict]:
     return table(name)
 
 
-def _t5() -> list[Measure]:
+def run_key(c: Campaign) -> tuple:
+    """The configurations a campaign ran, in its order (() for a kind without configurations)."""
+    return tuple(c.configurations_run) if c.configurations else ()
+
+
+def configuration_measures(thesis: dict[str, Counts], picks: list[Campaign], what: str, everything: str,
+                           match: Callable[[str], str | None] = lambda name: name,
+                           rows: str = "thesis", bare: bool = False) -> list[Measure]:
+    """The rows of a table made of configurations: one combined row per distinct set of configurations
+    the compared campaigns ran, against the thesis's matching configurations only (``everything``, e.g.
+    "all trays", only when a campaign ran all of its configurations and they cover the thesis's), then one
+    row per configuration: the thesis's (``rows="thesis"``) or the campaigns' own, each against the
+    thesis configuration ``match`` gives (``rows="waiter"``, Table 9's one thesis test), labelled
+    ``what, name`` (``bare``: the name alone)."""
+    def combined(key: tuple, c: Campaign | None) -> Measure:
+        ran = [n for n in key if match(n) in thesis]
+        matched = list(dict.fromkeys(match(n) for n in ran))
+        kn = (sum(thesis[t][0] for t in matched), sum(thesis[t][1] for t in matched))
+        complete = c is None or not c.configurations or (set(c.configurations) <= set(key)
+                                                         and set(matched) == set(thesis))
+        ours = passed() if c is None or not c.configurations else \
+            passed(lambda r, ran=tuple(ran): r.get("configuration") in ran)
+        if complete:
+            return Measure(f"{what}, {everything}", tuple(map(sum, zip(*thesis.values()))) if c is None else kn,
+                           ours, only=None if c is None else key)
+        label = f"{what}, {', '.join(ran) or 'no configuration of the thesis'} only (the configurations run; " \
+                f"thesis: the same configurations)"
+        return Measure(label, kn, ours, only=key)
+
+    keys = list(dict.fromkeys(run_key(c) for c in picks))
+    out = [combined(k, next(c for c in picks if run_key(c) == k)) for k in keys] or [combined((), None)]
+    if len(out) == 1 and all(run_key(c) == keys[0] for c in picks):
+        out[0].only = None  # one combination: every compared campaign fills it
+    if rows == "thesis":
+        names = list(thesis)
+    else:
+        names = list(dict.fromkeys(n for c in picks for n in c.configurations if match(n) in thesis))
+    return out + [Measure(name if bare else f"{what}, {name}", thesis[match(name)],
+                          passed(lambda r, name=name: r.get("configuration") == name), needs=name) for name in names]
+
+
+def _t5(picks: list[Campaign]) -> list[Measure]:
     t5 = _thesis("table5_perception")
 
     def err(side: str) -> np.ndarray:
@@ -100,17 +152,18 @@ def _t5() -> list[Measure]:
             Measure("right handle 3D error (mm)", err("right"), values("right_err_3d_mm"))]
 
 
-def _t6() -> list[Measure]:
-    confs: dict[str, Counts] = {}
-    for r in _thesis("table6_manipulation"):
-        confs.setdefault(r["configuration"], (int(r["pass"]), int(r["tests"])))
-    total = (sum(k for k, _ in confs.values()), sum(n for _, n in confs.values()))
-    return [Measure("pass, all trays", total, passed())] + \
-        [Measure(f"pass, {name}", kn, passed(lambda r, name=name: r.get("configuration") == name))
-         for name, kn in confs.items()]
+def _confs(name: str) -> dict[str, dict]:
+    from waiter_cli.thesis import configurations
+
+    return configurations(name)
 
 
-def _t7() -> list[Measure]:
+def _t6(picks: list[Campaign]) -> list[Measure]:
+    confs = {name: (c["pass"], c["tests"]) for name, c in _confs("table6_manipulation").items()}
+    return configuration_measures(confs, picks, "pass", "all trays")
+
+
+def _t7(picks: list[Campaign]) -> list[Measure]:
     t7 = _thesis("table7_navigation_repeatability")
     err = np.array([1000 * np.hypot(float(r["achieved_x"]) - float(r["goal_x"]),
                                     float(r["achieved_y"]) - float(r["goal_y"])) for r in t7])
@@ -119,17 +172,19 @@ def _t7() -> list[Measure]:
             Measure("position error (mm)", err, values("pos_error_mm", reached))]
 
 
-def _t8() -> list[Measure]:
-    confs = [(r["configuration"], (int(r["fail"] if r["configuration"] in EXPECTED_REFUSAL else r["pass"]),
-                                   int(r["tests"]))) for r in _thesis("table8_navigation_scenarios")]
-    total = (sum(k for _, (k, _) in confs), sum(n for _, (_, n) in confs))
-    return [Measure("as expected, all", total, passed())] + \
-        [Measure(name, kn, passed(lambda r, name=name: r.get("configuration") == name)) for name, kn in confs]
+def _t8(picks: list[Campaign]) -> list[Measure]:
+    confs = {name: (c["fail"] if name in EXPECTED_REFUSAL else c["pass"], c["tests"])
+             for name, c in _confs("table8_navigation_scenarios").items()}
+    return configuration_measures(confs, picks, "as expected", "all", bare=True)
 
 
-def _t9() -> list[Measure]:
-    t9 = _thesis("table9_integration")
-    return [Measure("pass", (int(t9[0]["pass"]), int(t9[0]["tests"])), passed())]
+def _t9(picks: list[Campaign]) -> list[Measure]:
+    """The thesis ran one configuration (the whole task from its start pose); each of waiter's
+    configurations is that task (``from the cafe`` drives to the tray table first), so each is
+    compared with it, and so is any combination of them."""
+    confs = {name: (c["pass"], c["tests"]) for name, c in _confs("table9_integration").items()}
+    [task] = confs
+    return configuration_measures(confs, picks, "pass", "all configurations", match=lambda name: task, rows="waiter")
 
 
 THESIS_TABLES = (
@@ -169,6 +224,11 @@ NOTES = [
     "Tables 7 and 8 `safe` (0.35 m/s) and `fast` (the thesis's 1.85 m/s).",
     "Table 8: the thesis lists \"goal too close to the wall\" as 0 pass / 5 fail, the refusal being the "
     "required behaviour; it is counted here as 5/5 as expected, as waiter's pass is that refusal.",
+    "Tables 6, 8 and 9: a campaign is compared only with the thesis's configurations it ran; a combined row "
+    "covers \"all\" only when every configuration ran. \"partial (k of n trials)\": fewer trials finished "
+    "than the campaign's configurations hold (e.g. `--trials 4`).",
+    "Table 9: the thesis ran one configuration (the whole task from its start); each of waiter's configurations "
+    "is compared with it.",
 ]
 
 
@@ -178,16 +238,19 @@ def overview(campaigns: list[Campaign]) -> Table:
     used: list[str] = []
     for spec in THESIS_TABLES:
         picks = [chosen(spec, campaigns, p) for p in spec.profiles]
-        used += [f"`{c.rel.as_posix()}` ({c.profile})" for c in picks if c is not None]
-        for i, m in enumerate(spec.measures()):
+        used += [f"`{c.rel.as_posix()}` ({c.profile}{', ' + c.partial if c.partial else ''})"
+                 for c in picks if c is not None]
+        for i, m in enumerate(spec.measures([c for c in picks if c is not None])):
             cells: list = [f"[{spec.label}](#{spec.anchor})" if i == 0 else "", m.label,
                            m.text(m.thesis, len(m.thesis))]
             for profile, c in zip(spec.profiles, picks):
                 if c is None:
                     cells += [NOT_RUN if i == 0 else "", ""]
                     continue
-                v = m.ours(c)
-                cells += [m.text(v, len(c.rows)), m.verdict(v).text()]
+                value, verdict = m.cell(c)
+                if i == 0 and c.partial:
+                    value = f"{value}; {c.partial}" if value else c.partial
+                cells += [value, verdict]
             rows.append(cells)
     notes = NOTES + [f"Compared: {', '.join(used)}." if used else "No thesis table was run."]
     return Table(["thesis table", "measure", "thesis", "waiter, default profile", "vs thesis",
