@@ -56,6 +56,16 @@ class TrialResult:
             raise ValueError(f"status must be one of {STATUSES}, got {self.status!r}")
 
 
+class ParamError(ValueError):
+    """A mistake in a campaign's ``params`` found by a kind (e.g. a table its world lacks):
+    ``loc`` is the field's path in the campaign file (``("params", "place", "table")``), so the
+    one-line error names its line and the field."""
+
+    def __init__(self, loc: tuple, message: str):
+        super().__init__(message)
+        self.loc = tuple(loc)
+
+
 class CampaignKind:
     """Base class of campaign kinds; override the hooks."""
 
@@ -68,6 +78,10 @@ class CampaignKind:
     # the metrics a sweep's comparison shows (box plots, medians); empty: the numeric
     # non-timing columns whose medians differ between variants
     key_metrics: tuple[str, ...] = ()
+    # kinds whose trials run ``params.configurations``: the scenario their default list is
+    # for (a campaign without configurations on another scenario runs that scenario alone;
+    # see configurations.own_configurations); None: the kind runs the campaign's scenario
+    default_scenario: str | None = None
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None) -> BaseModel:
         """The kind's validated parameters: the profile, then the campaign's ``params`` on top.

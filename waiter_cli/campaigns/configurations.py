@@ -3,6 +3,11 @@
 A campaign lists its configurations in order, each with a scenario and a trial count;
 trial i runs the configuration whose range contains i (the first ``trials`` trials the
 first configuration, and so on); trials past the last range start again from the first.
+
+Which configurations a campaign runs (:func:`own_configurations`): the ones it lists; if it
+lists none, the kind's default list when the campaign's scenario is the kind's default
+scenario (or it names none), else one configuration, named after the campaign's scenario,
+running every trial on it.
 """
 
 from __future__ import annotations
@@ -46,3 +51,38 @@ def with_overrides(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str,
     if "configurations" in overrides:
         merged["configurations"] = overrides["configurations"]
     return merged
+
+
+# the trial count of a campaign's own single configuration: more than any campaign runs, so
+# the index within it is the trial number (and --trials or the file's trials leave it alone)
+EVERY_TRIAL = 1_000_000
+
+
+def own_configurations(params: dict[str, Any], scenario_ref: str | dict[str, Any] | None, scenario_name: str,
+                       is_default: bool) -> dict[str, Any]:
+    """``params`` with the configurations the campaign runs when it gives none: unchanged if
+    it lists ``configurations`` or ``is_default`` (its scenario is the kind's default one, or it
+    names none: the kind's default list applies), else one configuration ``scenario_name`` on
+    ``scenario_ref`` (the campaign's scenario as written, resolved like it)."""
+    if "configurations" in params or is_default or scenario_ref is None:
+        return params
+    return {**params, "configurations": [{"name": scenario_name, "scenario": scenario_ref, "trials": EVERY_TRIAL}]}
+
+
+def check_worlds(configurations: Sequence[Configuration], load, kind: str, place_table: str | None = None) -> None:
+    """What a kind's trials need of every configuration's scenario (resolved with ``load``),
+    checked when the campaign is loaded: a tray (``kind`` picks it) and, if given, the table
+    ``place_table`` (integration's ``params.place.table``) in its world. A ParamError names
+    the field: the configuration's scenario (the campaign's for its own configuration)."""
+    from waiter_cli.campaigns.base import ParamError
+
+    own = len(configurations) == 1 and configurations[0].trials == EVERY_TRIAL
+    for i, c in enumerate(configurations):
+        scen, world = load(c.scenario)
+        where = ("scenario",) if own else ("params", "configurations", i, "scenario")
+        if scen.tray is None:
+            raise ParamError(where, f"scenario {scen.name!r} has no tray (a {kind} trial picks one up)")
+        if place_table is not None and place_table not in world.tables():
+            raise ParamError(("params", "place", "table"),
+                             f"no table {place_table!r} in world {world.name!r} of configuration {c.name!r} "
+                             f"(its tables: {', '.join(world.tables()) or 'none'})")

@@ -12,6 +12,8 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from waiter_cli.campaigns.base import ParamError
+from waiter_cli.campaigns.configurations import own_configurations
 from waiter_cli.campaigns.registry import get_kind, kind_names
 from waiter_cli.config.campaign import Campaign, parse_expectations
 from waiter_cli.config.loader import format_validation_error, read_yaml, validate
@@ -121,10 +123,19 @@ def _build(path: Path, data: dict, lines: dict, trials: int | None = None, seed:
             loaded[key] = load_scenario(ref, path)
         return loaded[key]
 
+    overrides = campaign.params
+    if kind.default_scenario is not None:  # a kind of configurations: the campaign's own, unless it is the default
+        ref = campaign.scenario if "scenario" in data else None
+        overrides = own_configurations(overrides, ref, scenario.name, _is_scenario(ref, kind.default_scenario, path))
     try:
-        params = kind.make_params(prof, campaign.params, scenario, load)
+        params = kind.make_params(prof, overrides, scenario, load)
     except ValidationError as exc:
         raise UserError(format_validation_error(exc, path, lines, ("params",))) from None
+    except ParamError as exc:
+        probe = exc.loc  # the line of the field, else of the nearest mapping holding it
+        while probe and probe not in lines:
+            probe = probe[:-1]
+        raise UserError(f"{path}:{lines.get(probe, '')}: {'.'.join(map(str, exc.loc))}: {exc}") from None
     except ValueError as exc:
         raise UserError(f"{path}: params: {exc}") from None
     resolved = Resolved(path, campaign, scenario, world, params, loaded)
@@ -134,6 +145,17 @@ def _build(path: Path, data: dict, lines: dict, trials: int | None = None, seed:
         raise UserError(f"{path}: params: {exc}") from None
     resolved.inputs = input_digests(resolved, kind_files)
     return resolved
+
+
+def _is_scenario(ref: str | dict | None, name: str, origin: Path) -> bool:
+    """Whether the campaign's scenario ``ref`` (None: it names none) is scenario ``name``
+    (the same file, however it is spelt)."""
+    if ref is None:
+        return True
+    if isinstance(ref, dict):
+        return False
+    return find_file(ref, "scenarios", "scenario", origin.parent).resolve() == \
+        find_file(name, "scenarios", "scenario", origin.parent).resolve()
 
 
 def input_digests(resolved: Resolved, kind_files: dict[str, Path]) -> dict[str, str]:

@@ -99,7 +99,10 @@ def load_scenario(ref: str | dict, origin: Path, lines: dict | None = None) -> t
         try:
             world.object(scenario.tray.table)
         except KeyError:
-            raise UserError(f"{path}: tray.table: world {world.name!r} has no object {scenario.tray.table!r}") from None
+            key = (*prefix, "tray", "table")
+            line = f":{lines[key]}" if lines and key in lines else ""
+            raise UserError(f"{path}{line}: {'.'.join(key)}: world {world.name!r} has no object "
+                            f"{scenario.tray.table!r} (its tables: {', '.join(world.tables()) or 'none'})") from None
         if scenario.tray.table_height is not None:
             try:
                 world = world.with_surface_height(scenario.tray.table, scenario.tray.table_height)

@@ -119,6 +119,10 @@ class World(Strict):
                 return obj
         raise KeyError(name)
 
+    def tables(self) -> list[str]:
+        """The names of the world's tables (``shape: table``), in file order."""
+        return [o.name for o in self.objects if isinstance(o, Table)]
+
     def with_surface_height(self, name: str, height: float) -> "World":
         """A copy of this world in which table ``name`` has its surface at ``height`` (its own
         table type ``<type>@<height>``; other tables of the type keep theirs). Boxes and

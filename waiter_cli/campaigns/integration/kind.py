@@ -33,7 +33,7 @@ import numpy as np
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
 from waiter_cli.campaigns.configurations import configuration_for
-from waiter_cli.campaigns.integration.params import PROFILES, IntegrationParams, make_params
+from waiter_cli.campaigns.integration.params import DEFAULT_CONFIGURATIONS, PROFILES, IntegrationParams, make_params
 
 
 class Integration(CampaignKind):
@@ -43,6 +43,7 @@ class Integration(CampaignKind):
     default_profile = "default"
     fresh_process = True  # OMPL's global RNG is seeded once per process
     params_model = IntegrationParams
+    default_scenario = DEFAULT_CONFIGURATIONS[0]["scenario"]  # the default list is for it
     key_metrics = ("sim_time_s", "carry_max_tilt_deg", "place_error_mm", "nav_time_s")
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):

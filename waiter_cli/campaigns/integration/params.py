@@ -28,7 +28,7 @@ from typing import Any
 
 from pydantic import Field
 
-from waiter_cli.campaigns.configurations import Configuration, with_overrides
+from waiter_cli.campaigns.configurations import Configuration, check_worlds, with_overrides
 from waiter_cli.campaigns.perception.params import LookAt, configuration_pipelines
 from waiter_cli.config.base import Strict
 from waiter_cli.config.loader import deep_merge
@@ -126,6 +126,7 @@ def make_params(profile: str, overrides: dict[str, Any], load) -> IntegrationPar
     base = deep_merge(copy.deepcopy(PROFILES[profile]), {"manipulation": manipulation_profile(profile),
                                                          "configurations": DEFAULT_CONFIGURATIONS})
     params = IntegrationParams.model_validate(with_overrides(base, overrides))
+    check_worlds(params.configurations, load, "integration", params.place.table)
     pipelines = configuration_pipelines(params.configurations, profile, load,
                                         deep_merge({"readings": {"k": 3}}, params.perception_overrides))
     return params.model_copy(update={"pipelines": pipelines})

@@ -38,7 +38,8 @@ import numpy as np
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
 from waiter_cli.campaigns.configurations import configuration_for
-from waiter_cli.campaigns.manipulation.params import PROFILES, ManipulationCampaignParams, make_params
+from waiter_cli.campaigns.manipulation.params import (DEFAULT_CONFIGURATIONS, PROFILES, ManipulationCampaignParams,
+                                                      make_params)
 
 
 class Manipulation(CampaignKind):
@@ -48,6 +49,7 @@ class Manipulation(CampaignKind):
     default_profile = "default"
     fresh_process = True  # OMPL's global RNG is seeded once per process, before any OMPL object
     params_model = ManipulationCampaignParams
+    default_scenario = DEFAULT_CONFIGURATIONS[0]["scenario"]  # the default list is for it
     key_metrics = ("plan_s", "plan_length_rad", "max_tilt_deg", "left_handle_err_mm")
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):

@@ -7,7 +7,7 @@ from typing import Any
 
 from pydantic import Field
 
-from waiter_cli.campaigns.configurations import Configuration, with_overrides
+from waiter_cli.campaigns.configurations import Configuration, check_worlds, with_overrides
 from waiter_cli.campaigns.manipulation.workspace import WorkspaceSampling
 from waiter_cli.campaigns.perception.params import LookAt, configuration_pipelines
 from waiter_cli.config.loader import deep_merge
@@ -35,6 +35,7 @@ def make_params(profile: str, overrides: dict[str, Any], load) -> ManipulationCa
     scenario resolved with ``load`` and given the perception pipeline for its tray."""
     base = deep_merge(profile_dict(profile), {"configurations": DEFAULT_CONFIGURATIONS})
     params = ManipulationCampaignParams.model_validate(with_overrides(base, overrides))
+    check_worlds(params.configurations, load, "manipulation")
     pipelines = configuration_pipelines(params.configurations, profile, load, params.perception_overrides)
     return params.model_copy(update={"pipelines": pipelines})
 
