@@ -11,6 +11,8 @@ from waiter_cli.report.figures import pyplot, save_figure
 from waiter_cli.report.table import Block, Paragraph, Table, cell_text, num
 
 T7_COLUMNS = ["goal_x", "goal_y", "goal_theta", "achieved_x", "achieved_y", "achieved_theta"]
+TRIAL_NOTE = ("trial: the trial's index in trials.csv (from 0), as `waiter run trial FILE --trial N` takes it "
+              "(the thesis numbers its tests 1..10).")
 
 
 def _vals(rows, key, only_pass=False):
@@ -25,9 +27,9 @@ def _profile(resolved) -> str:
 
 def table7(rows: list[dict], resolved: dict) -> list[Block]:
     """Our Table 7 (goal and achieved pose per trial), its summary and the failed trials."""
-    head = ["test"] + T7_COLUMNS + ["pos_error_mm", "map_error_mm", "nav_error_mm", "yaw_error_rad", "nav_time_s",
+    head = ["trial"] + T7_COLUMNS + ["pos_error_mm", "map_error_mm", "nav_error_mm", "yaw_error_rad", "nav_time_s",
                                     "path_length_m", "collisions", "status"]
-    body = [[r["trial"] + 1, *(num(r.get(c)) for c in T7_COLUMNS), num(r.get("pos_error_mm")),
+    body = [[r["trial"], *(num(r.get(c)) for c in T7_COLUMNS), num(r.get("pos_error_mm")),
              num(r.get("map_error_mm")), num(r.get("nav_error_mm")), num(r.get("yaw_error_rad")),
              num(r.get("nav_time_s")), num(r.get("path_length_m")), r.get("collisions"), r["status"]] for r in rows]
     caption = (f"Repeatability of one goal (map frame), achieved pose from the simulator's ground truth placed in "
@@ -36,7 +38,7 @@ def table7(rows: list[dict], resolved: dict) -> list[Block]:
                f"map_error_mm is the part due to the map (where its drawing puts the goal against where its frame "
                f"does), nav_error_mm the true pose against the map's drawing:")
     return [Table(head, body, caption, digits=[None] + [4] * len(T7_COLUMNS) + [1, 1, 1, 4, 1, 2, None, None],
-                  fold=True),
+                  fold=True, notes=[TRIAL_NOTE]),
             table7_paragraph(rows), *failed_trials(rows)]
 
 
@@ -60,9 +62,9 @@ def table7_paragraph(rows: list[dict]) -> Paragraph:
 
 def table7_terminal(rows: list[dict], resolved: dict) -> list[Block]:
     """One screen: the achieved poses and errors (the full table is in table.md), the summary, the failures."""
-    head = ["test", "achieved_x", "achieved_y", "achieved_theta", "err_mm", "yaw_err", "time_s", "coll", "status"]
+    head = ["trial", "achieved_x", "achieved_y", "achieved_theta", "err_mm", "yaw_err", "time_s", "coll", "status"]
     keys = ["achieved_x", "achieved_y", "achieved_theta", "pos_error_mm", "yaw_error_rad", "nav_time_s"]
-    body = [[r["trial"] + 1, *(num(r.get(k)) for k in keys), r.get("collisions"), r["status"]] for r in rows]
+    body = [[r["trial"], *(num(r.get(k)) for k in keys), r.get("collisions"), r["status"]] for r in rows]
     return [Table(head, body, digits=[None, 4, 4, 4, 1, 4, 1, None, None]), table7_paragraph(rows),
             *failed_trials(rows)]
 

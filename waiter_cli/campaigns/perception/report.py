@@ -13,6 +13,7 @@ from waiter_cli.report.table import Block, Paragraph, Table, num
 AXES = ("x", "y", "z")
 SIDES = ("left", "right")
 TABLE5_COLUMNS = [f"{s}_{kind}_{a}" for s in SIDES for kind in ("actual", "computed") for a in AXES]
+TRIAL_NOTE = "trial: the trial's index in trials.csv (from 0), as `waiter run trial FILE --trial N` takes it."
 
 
 def _errors_mm(rows: list[dict], side: str) -> np.ndarray:
@@ -34,11 +35,12 @@ def _thesis_errors_mm() -> dict[str, np.ndarray]:
 
 def perception_tables(rows: list[dict], resolved: dict) -> list[Block]:
     """Our Table 5, the 3D error summary, the thesis's Table 5 (thesis profile) and the failed trials."""
-    header = ["test"] + TABLE5_COLUMNS + ["left_err_3d_mm", "right_err_3d_mm", "status"]
-    body = [[r["trial"] + 1, *(num(r.get(c)) for c in TABLE5_COLUMNS), num(r.get("left_err_3d_mm")),
+    header = ["trial"] + TABLE5_COLUMNS + ["left_err_3d_mm", "right_err_3d_mm", "status"]
+    body = [[r["trial"], *(num(r.get(c)) for c in TABLE5_COLUMNS), num(r.get("left_err_3d_mm")),
              num(r.get("right_err_3d_mm")), r["status"]] for r in rows]
     doc: list[Block] = [Table(header, body, "Handle positions in base_footprint (m), as in the thesis's Table 5:",
-                              digits=[None] + [4] * len(TABLE5_COLUMNS) + [1, 1, None], fold=True),
+                              digits=[None] + [4] * len(TABLE5_COLUMNS) + [1, 1, None], fold=True,
+                              notes=[TRIAL_NOTE]),
                         error_summary(rows)]
     raw = np.array([r["n_raw"] for r in rows if isinstance(r.get("n_raw"), (int, float)) and r["n_raw"] >= 0], dtype=float)
     if len(raw):
@@ -50,7 +52,8 @@ def perception_tables(rows: list[dict], resolved: dict) -> list[Block]:
         from waiter_cli.thesis import table
 
         thesis = [[int(r["test"]), *(num(r[c]) for c in TABLE5_COLUMNS)] for r in table("table5_perception")]
-        doc.append(Table(["test"] + TABLE5_COLUMNS, thesis, "The thesis's own Table 5 (m), beside ours:",
+        doc.append(Table(["thesis test"] + TABLE5_COLUMNS, thesis,
+                         "The thesis's own Table 5 (m), beside ours (its tests numbered 1..10, as the thesis does):",
                          digits=[None] + [4] * len(TABLE5_COLUMNS)))
     return doc + failed_trials(rows)
 
@@ -85,7 +88,7 @@ def perception_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> li
     plt = pyplot()
 
     written = []
-    trials = [r["trial"] + 1 for r in rows]
+    trials = [r["trial"] for r in rows]  # as in trials.csv and `waiter run trial --trial N`
     fig, axs = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     for ax, side in zip(axs, SIDES):
         for a, marker in zip(AXES, "os^"):
@@ -93,7 +96,7 @@ def perception_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> li
         ax.plot(trials, [r.get(f"{side}_err_3d_mm", np.nan) for r in rows], "k--", lw=1, label="3D error")
         ax.axhline(0, color="grey", lw=0.5)
         ax.set_title(f"{side} handle")
-        ax.set_xlabel("trial")
+        ax.set_xlabel("trial (as in trials.csv)")
         ax.grid(alpha=0.3)
     axs[0].set_ylabel("computed - actual (mm)")
     axs[1].legend(loc="best", fontsize=8)
