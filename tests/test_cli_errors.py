@@ -112,3 +112,85 @@ def test_a_navigation_campaign_naming_a_missing_map_is_bad_input(tmp_path):
     f = tmp_path / "nav.yaml"
     f.write_text("name: nm\nkind: navigation\nscenario: nav_cafe\ntrials: 1\nparams:\n  map: nowhere/map.yaml\n")
     check_error(invoke("validate", str(f)), str(f), "params: map: no such map file 'nowhere/map.yaml'")
+
+
+# ------------------------------------------------- usage errors, through the real command line
+def waiter(*args, cwd=None):
+    """The installed CLI in a subprocess (CliRunner would bypass ``main()``'s error handling)."""
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-m", "waiter_cli", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=120)
+
+
+def check_usage_error(res, command, *needles):
+    assert res.returncode == 2, (res.stdout, res.stderr)
+    lines = res.stderr.splitlines()
+    assert len(lines) == 1, res.stderr
+    assert lines[0].startswith(f"error: {command}: "), lines[0]
+    assert "Traceback" not in res.stderr and "Usage:" not in res.stderr
+    for n in needles:
+        assert n in lines[0], (n, lines[0])
+
+
+@pytest.mark.parametrize("args, command, needles", [
+    (["run", "campaign", "perception", "--trails", "3"], "waiter run campaign", ["--trails", "--trials"]),
+    (["run", "campaign", "perception", "--trials", "abc"], "waiter run campaign", ["--trials", "integer"]),
+    (["run", "campaign", "perception", "--workers", "0"], "waiter run campaign", ["--workers", "1"]),
+    (["run", "campaign"], "waiter run campaign", ["missing argument", "file"]),
+    (["run", "suite", "smoke", "--fresh", "yes"], "waiter run suite", ["yes"]),
+    (["run", "trial", "perception"], "waiter run trial", ["--trial"]),
+    (["map", "cafe", "--budget", "soon"], "waiter map", ["--budget", "number"]),
+    (["show"], "waiter show", ["missing argument"]),
+    (["validate"], "waiter validate", ["missing argument"]),
+    (["frobnicate"], "waiter", ["frobnicate"]),
+    (["--verbose"], "waiter", ["--verbose"]),
+])
+def test_usage_errors_are_one_line(tmp_path, args, command, needles):
+    check_usage_error(waiter(*args, cwd=tmp_path), command, *needles)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_bad_backend_is_one_line_without_a_blank_line_before_it(tmp_path):
+    res = waiter("run", "campaign", "perception", "--backend", "foo", "--trials", "1", cwd=tmp_path)
+    assert res.returncode == 2 and res.stderr == "error: --backend: unknown backend 'foo' (known: dask, local)\n"
+
+
+def test_help_and_no_arguments_show_help_and_exit_0():
+    for args in ([], ["--help"], ["run"], ["run", "--help"], ["run", "campaign", "--help"]):
+        res = waiter(*args)
+        assert res.returncode == 0, (args, res.stderr)
+        assert "Usage:" in res.stdout and res.stderr == "", args
+
+
+def test_version():
+    from waiter_cli.version import __version__
+
+    res = waiter("--version")
+    assert res.returncode == 0 and res.stdout == f"waiter {__version__}\n"
+
+
+def test_validate_looks_names_up_like_run(tmp_path):
+    from waiter_cli.paths import REPO_ROOT
+
+    res = waiter("validate", "perception", "smoke", "cafe", cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.splitlines() == [
+        f"ok: {REPO_ROOT / 'campaigns/perception.yaml'} (campaign)",
+        f"ok: {REPO_ROOT / 'suites/smoke.yaml'} (suite of 5 campaigns)",
+        f"ok: {REPO_ROOT / 'scenarios/cafe.yaml'} (scenario)",
+        f"ok: {REPO_ROOT / 'scenarios/worlds/cafe.yaml'} (world)"]
+    (tmp_path / "campaigns").mkdir()  # a folder in the current directory wins
+    (tmp_path / "campaigns" / "perception.yaml").write_text(GOOD)
+    res = waiter("validate", "perception.yaml", cwd=tmp_path)
+    assert res.returncode == 0 and res.stdout == f"ok: {tmp_path / 'campaigns/perception.yaml'} (campaign)\n"
+
+
+def test_validate_an_unknown_name_is_one_line(tmp_path):
+    res = waiter("validate", "perception", "atlantis", cwd=tmp_path)
+    assert res.returncode == 2 and res.stdout == ""  # names resolve before anything is checked
+    assert res.stderr == ("error: atlantis: no such file, nor a name in campaigns/, suites/, scenarios/, "
+                          "scenarios/worlds/\n")
+    res = waiter("validate", str(tmp_path / "no" / "such.yaml"))
+    assert res.returncode == 2 and res.stderr == f"error: {tmp_path / 'no' / 'such.yaml'}: no such file\n"

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-import functools
 from pathlib import Path
 from typing import Optional
 
 import typer
+
+from waiter_cli.cli_errors import err as _err
+from waiter_cli.cli_errors import guarded, print_version
 
 app = typer.Typer(help="Rebuild the robotic-waiter thesis test campaigns in PyBullet, and do them better.",
                   no_args_is_help=True, pretty_exceptions_enable=False, add_completion=False)
@@ -14,28 +16,10 @@ run_app = typer.Typer(help="Run a campaign, or one trial of it.", no_args_is_hel
 app.add_typer(run_app, name="run")
 
 
-def _err(msg: str, code: int = 2):
-    typer.echo(f"error: {msg}", err=True)
-    raise typer.Exit(code)
-
-
-def guarded(fn):
-    """Turn UserError into one line on stderr and exit code 2; an interrupted run
-    (``Interrupted``) into its message and 128 + the signal (130 SIGINT, 143 SIGTERM)."""
-
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        from waiter_cli.errors import Interrupted, UserError
-
-        try:
-            return fn(*args, **kwargs)
-        except UserError as exc:
-            _err(str(exc), exc.exit_code)
-        except Interrupted as exc:
-            typer.echo(str(exc), err=True)
-            raise typer.Exit(exc.exit_code) from None
-
-    return wrapper
+@app.callback()
+def _options(version: bool = typer.Option(False, "--version", callback=print_version, is_eager=True,
+                                          help="print waiter's version and exit")):
+    pass
 
 
 @run_app.command("campaign")
@@ -206,7 +190,7 @@ def run_suite_cmd(
     _check_junit_path(junit)
     n = len(loaded.campaigns)
     with RunProgress(f"suite {loaded.suite.name}", loaded.total_trials) as bars:
-        outcomes, report = run_suite(loaded, out, workers=workers, fresh=fresh,
+        outcomes, report = run_suite(loaded, out, workers=workers, fresh=fresh, junit=junit,
                                      on_campaign=lambda i, r: bars.campaign(r.campaign.name, f"{i + 1}/{n}"))
     console = Console()
     console.print(f"suite {loaded.suite.name}: {n} campaigns", markup=False, highlight=False)
@@ -339,12 +323,20 @@ def report_cmd(folder: Path = typer.Argument(Path("results"), help="folder holdi
 
 @app.command("validate")
 @guarded
-def validate_cmd(files: list[Path] = typer.Argument(..., help="campaign, scenario or world YAML files")):
-    """Check YAML files (campaigns, suites, scenarios, worlds) without running anything."""
+def validate_cmd(files: list[str] = typer.Argument(..., help="campaign, suite, scenario, world or map YAML "
+                                                  "files, or names in campaigns/, suites/, scenarios/, scenarios/worlds/")):
+    """Check YAML files (campaigns, suites, scenarios, worlds, maps) without running anything. A name
+    stands for every campaign, suite, scenario and world of that name."""
     from waiter_cli.campaigns.loading import validate_any
     from waiter_cli.config.loader import read_yaml
+    from waiter_cli.paths import is_file, named_files
 
-    for f in files:
+    folders, paths = ("campaigns", "suites", "scenarios", "scenarios/worlds"), []
+    for ref in files:  # every name resolves before anything is checked
+        paths += [Path(ref)] if is_file(Path(ref)) else named_files(ref, folders) or \
+            _err(f"{ref}: no such file" + ("" if len(Path(ref).parts) > 1 else ", nor a name in " +
+                                           ", ".join(f"{d}/" for d in folders)))
+    for f in paths:
         data, _ = read_yaml(f)
         if "campaigns" in data and "kind" not in data:  # a suite: every campaign loads with its overrides
             from waiter_cli.runner.suite import load_suite
@@ -374,22 +366,27 @@ def list_cmd():
 @app.command("show")
 @guarded
 def show_cmd(scenario: str = typer.Argument(..., help="scenario name or file (e.g. cafe)"),
-             out: Path = typer.Option(Path("scene.png"), "--out", "-o", help="PNG to write")):
+             out: Optional[Path] = typer.Option(None, "--out", "-o", help="PNG to write "
+                                                "[default: results/show/<scenario>.png]")):
     """Render the world and the robot (top view and the robot camera's view) to a PNG."""
     from waiter_cli.config.resolve import load_scenario
     from waiter_cli.runner.worker import quiet_fds
     from waiter_cli.sim.render import render_scene
 
     scen, world = load_scenario(scenario, Path.cwd() / "x")
-    if out.exists() and out.is_dir():
-        _err(f"--out {out}: is a folder, expected a PNG file path")
+    out = Path("results", "show", f"{scen.name}.png") if out is None else out
+    if out.exists() and out.is_dir() or any(p.exists() and not p.is_dir() for p in out.parents):
+        _err(f"--out {out}: is a folder or inside a file, expected a PNG file path")
+    out.parent.mkdir(parents=True, exist_ok=True)
     with quiet_fds():
         render_scene(scen, world, out)
     typer.echo(f"wrote {out}")
 
 
 def main():
-    app()
+    from waiter_cli.cli_errors import run
+
+    run(app)
 
 
 if __name__ == "__main__":

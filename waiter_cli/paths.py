@@ -34,6 +34,22 @@ def data_dirs(name: str) -> list[Path]:
     return found
 
 
+def named_files(ref: str, folders: tuple[str, ...]) -> list[Path]:
+    """The files a bare name (``perception``, ``perception.yaml``) stands for: the first
+    NAME.yaml / NAME.yml of each folder in ``folders`` (searched as :func:`data_dirs`);
+    empty for a path with a folder in it."""
+    if len(Path(ref).parts) != 1:
+        return []
+    stem = Path(ref).stem if Path(ref).suffix in (".yaml", ".yml") else ref
+    found: list[Path] = []
+    for folder in folders:
+        hit = next((d / f"{stem}{ext}" for d in data_dirs(folder) for ext in (".yaml", ".yml")
+                    if is_file(d / f"{stem}{ext}")), None)
+        if hit is not None:
+            found.append(hit)
+    return found
+
+
 def robot_models_dir() -> Path:
     """The shipped robot and tray models (URDFs, ``trays.yaml``)."""
     return (shipped_root() / "robot_models").resolve()
