@@ -70,3 +70,18 @@ def test_show_writes_a_picture(tmp_path):
 def test_show_unknown_scenario(tmp_path):
     res = invoke("show", "atlantis", "--out", str(tmp_path / "x.png"))
     assert res.exit_code == 2 and "atlantis" in res.output
+
+
+def test_show_writes_into_results_by_default(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    res = invoke("show", "cafe")
+    assert res.exit_code == 0, res.output
+    assert res.output == "wrote results/show/cafe.png\n"
+    assert (tmp_path / "results/show/cafe.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]  # no scene.png beside it
+
+
+def test_show_out_inside_a_file_is_a_user_error(tmp_path):
+    (tmp_path / "f").write_text("x")
+    res = invoke("show", "cafe", "--out", str(tmp_path / "f" / "x.png"))
+    assert res.exit_code == 2 and "is a folder or inside a file" in res.output
