@@ -90,3 +90,23 @@ def test_the_partial_label_is_in_the_sections_and_the_compared_note(results):
     section = md.split("## manipulation\n")[1].split("## manipulation-thesis\n")[0]
     assert "**partial (4 of 60 trials)**: the campaign's configurations hold Tray1 30, Tray2 30; ran Tray1" in section
     assert "partial" not in md.split("## manipulation-thesis\n")[1].split("# Table 7")[0]
+
+
+def test_own_configuration_and_interrupted_runs(tmp_path):
+    # a manipulation campaign on its own scenario: one configuration running every trial (not partial),
+    # compared with none of the thesis's trays
+    _folder(tmp_path, "manipulation", "manipulation", "default", [("cafe_foo", 1_000_000)],
+            [_manip(i, "cafe_foo") for i in range(2)])
+    # a kind without configurations, interrupted after 2 of its 10 planned trials
+    d = tmp_path / "selftest"
+    d.mkdir()
+    resolved = {"campaign": {"name": "st", "kind": "selftest", "profile": "default", "seed": 1, "trials": 10},
+                "params": {}, "scenario": {"name": "cafe"}}
+    (d / "campaign.yaml").write_text(yaml.safe_dump(resolved))
+    write_outputs(d, resolved, [_row(i, "", True) for i in range(2)], 10)
+    found = {c.name: c for c in find_campaigns(tmp_path)}
+    assert found["manipulation"].partial is None and found["st"].partial == "partial (2 of 10 trials)"
+    rows = _rows(tmp_path)
+    mine = rows["pass: ran cafe_foo, none of the thesis's configurations"]
+    assert mine[2] == "—" and mine[3] == "2/2 = 100 % [34, 100]" and mine[4] == "—"
+    assert "pass, all trays" not in rows and rows["pass, Tray1"][3] == "not run"

@@ -12,6 +12,9 @@ from pathlib import Path
 import yaml
 
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+# a configuration's trial count meaning "every trial" (campaigns/configurations.py: the one
+# configuration of a campaign that lists none, on a scenario other than its kind's default)
+EVERY_TRIAL = 1_000_000
 
 
 @dataclass
@@ -83,9 +86,10 @@ class Campaign:
 
     @property
     def full_trials(self) -> int | None:
-        """The campaign's full trial count: the sum of its configurations' trials, else the
-        trials planned (summary.json, else campaign.yaml)."""
-        if self.configurations:
+        """The campaign's full trial count: the sum of its configurations' trials, else (no
+        configurations, or its own one running every trial) the trials planned (summary.json,
+        else campaign.yaml)."""
+        if self.configurations and max(self.configurations.values()) < EVERY_TRIAL:
             return sum(self.configurations.values())
         planned = (self.summary or {}).get("trials", self.campaign.get("trials"))
         return int(planned) if isinstance(planned, (int, float)) else None

@@ -116,12 +116,12 @@ def configuration_measures(thesis: dict[str, Counts], picks: list[Campaign], wha
         complete = c is None or not c.configurations or (set(c.configurations) <= set(key)
                                                          and set(matched) == set(thesis))
         ours = passed() if c is None or not c.configurations else \
-            passed(lambda r, ran=tuple(ran): r.get("configuration") in ran)
+            passed(lambda r, ran=tuple(ran or key): r.get("configuration") in ran)  # none matches: all it ran
         if complete:
             return Measure(f"{what}, {everything}", tuple(map(sum, zip(*thesis.values()))) if c is None else kn,
                            ours, only=None if c is None else key)
-        label = f"{what}, {', '.join(ran) or 'no configuration of the thesis'} only (the configurations run; " \
-                f"thesis: the same configurations)"
+        label = f"{what}, {', '.join(ran)} only (the configurations run; thesis: the same configurations)" if ran \
+            else f"{what}: ran {', '.join(key)}, none of the thesis's configurations"
         return Measure(label, kn, ours, only=key)
 
     keys = list(dict.fromkeys(run_key(c) for c in picks))
@@ -232,6 +232,14 @@ NOTES = [
 ]
 
 
+def thesis_failures_note() -> str:
+    """Table 9's failure kinds as the thesis lists them (its CSV), beside which the integration
+    section lists waiter's failure reasons."""
+    [(task, t)] = _confs("table9_integration").items()
+    kinds = "; ".join(f"{count}x {kind}" for count, kind in t["failures"])
+    return f"Table 9: the thesis's {t['fail']} failures of {t['tests']}: {kinds} (waiter's: in its section)."
+
+
 def overview(campaigns: list[Campaign]) -> Table:
     """The overview table over every thesis table, in table order."""
     rows: list[list] = []
@@ -252,7 +260,7 @@ def overview(campaigns: list[Campaign]) -> Table:
                     value = f"{value}; {c.partial}" if value else c.partial
                 cells += [value, verdict]
             rows.append(cells)
-    notes = NOTES + [f"Compared: {', '.join(used)}." if used else "No thesis table was run."]
+    notes = NOTES + [thesis_failures_note(), f"Compared: {', '.join(used)}." if used else "No thesis table was run."]
     return Table(["thesis table", "measure", "thesis", "waiter, default profile", "vs thesis",
                   "waiter, thesis profile", "vs thesis"], rows,
                  "Overview: waiter against the thesis, default profile (`default` / `safe`) and the thesis's "
