@@ -15,14 +15,18 @@ from pathlib import Path
 import numpy as np
 
 from waiter_cli.report.figures import pyplot, save_figure
+from waiter_cli.report.stats import rate_text
 from waiter_cli.report.table import Block, Heading, Html, Paragraph, Table, num
-from waiter_cli.thesis import table as thesis_table
 
 CLASSES = ("failure_stage", "skill_stage")
 
 
-def _thesis_rows():
-    return thesis_table("table9_integration")
+def thesis_configurations() -> dict[str, dict]:
+    """The thesis's Table 9 (``thesis/table9_integration.csv``, one row per failure kind) by
+    configuration: tests, pass, fail and its failures as (count, kind)."""
+    from waiter_cli.thesis import configurations
+
+    return configurations("table9_integration")
 
 
 def _generic(reason: str) -> str:
@@ -45,28 +49,33 @@ def _med_max(v):
 
 
 def table9(rows: list[dict], resolved: dict) -> Table:
-    """Per configuration: tests, pass, fail, each failure class with its count; the thesis's row beside."""
+    """Per configuration: tests, pass, fail, pass rate, each failure class with its count; then the
+    thesis's configuration with its failure kinds (the thesis's CSV), its pass rate beside each of ours."""
     body: list[list] = []
     by = defaultdict(list)
     for r in rows:
         by[r.get("configuration", "?")].append(r)
+    thesis = thesis_configurations()
+    [(task, t)] = thesis.items()  # the thesis ran one configuration: the whole task
     for conf, rs in by.items():
         n, k = len(rs), sum(r["status"] == "pass" for r in rs)
-        head = [f"waiter: {conf}", n, k, n - k]
+        head = [f"waiter: {conf}", n, k, n - k, rate_text(k, n), rate_text(t["pass"], t["tests"])]
         fails = Counter(failure_class(r) for r in rs if r["status"] != "pass")
         if not fails:
             body.append(head + ["", 0])
         for i, (cls, c) in enumerate(fails.most_common()):
-            body.append((head if i == 0 else ["", "", "", ""]) + [cls, c])
-    th = _thesis_rows()
-    for i, r in enumerate(th):
-        head = ["thesis", int(r["tests"]), int(r["pass"]), int(r["fail"])] if i == 0 else ["", "", "", ""]
-        body.append(head + [r["failure_stage_reason"], int(r["failure_count"])])
-    return Table(["configuration", "tests", "pass", "fail", "failure (BT leaf: skill stage: reason)", "count"], body,
+            body.append((head if i == 0 else [""] * len(head)) + [cls, c])
+    for i, (count, kind) in enumerate(t["failures"] or [(0, "")]):
+        head = [f"thesis: {task}", t["tests"], t["pass"], t["fail"], rate_text(t["pass"], t["tests"]), ""]
+        body.append((head if i == 0 else [""] * len(head)) + [kind, count])
+    return Table(["configuration", "tests", "pass", "fail", "pass (Wilson 95 %)", "thesis pass (Wilson 95 %)",
+                  "failure (BT leaf: skill stage: reason); thesis: its failure kinds", "count"], body,
                  "Table 9: perceive, pick with both arms, carry across the cafe, place on the table",
-                 align=["l", "r", "r", "r", "l", "r"],
+                 align=["l", "r", "r", "r", "r", "r", "l", "r"],
                  notes=["A failure names the deepest behaviour-tree leaf that failed in the tick where the "
-                        "root failed, then the skill's stage and reason (numbers replaced by N to group)."])
+                        "root failed, then the skill's stage and reason (numbers replaced by N to group).",
+                        "The thesis ran one configuration (20 trials of the whole task, its rows and failure kinds "
+                        "from thesis/table9_integration.csv); each of waiter's configurations is compared with it."])
 
 
 def metrics_table(rows: list[dict]) -> Table:

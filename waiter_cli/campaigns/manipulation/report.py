@@ -12,7 +12,12 @@ from waiter_cli.report.figures import pyplot, save_figure
 from waiter_cli.report.stats import rate_text
 from waiter_cli.report.table import Block, Heading, Table, cell_text, num
 
-THESIS = {"Tray1": (30, 24), "Tray2": (30, 17)}
+
+def _thesis() -> dict[str, dict]:
+    """The thesis's Table 6 (``thesis/table6_manipulation.csv``) by configuration."""
+    from waiter_cli.thesis import configurations
+
+    return configurations("table6_manipulation")
 
 
 def _by_config(rows):
@@ -40,10 +45,11 @@ def _median_max(values) -> str:
 def table6(rows: list[dict], resolved: dict) -> Table:
     """Trials, passes and failures per configuration, the failures grouped by stage and reason."""
     body: list[list] = []
+    thesis = _thesis()
     for conf, rs in _by_config(rows).items():
         n, npass = len(rs), sum(r["status"] == "pass" for r in rs)
-        th = THESIS.get(conf)
-        head = [conf, n, npass, n - npass, rate_text(npass, n), rate_text(th[1], th[0]) if th else None]
+        th = thesis.get(conf)
+        head = [conf, n, npass, n - npass, rate_text(npass, n), rate_text(th["pass"], th["tests"]) if th else None]
         fails = Counter((r.get("failure_stage") or r["status"], _generic(r.get("failure_reason", "")))
                         for r in rs if r["status"] != "pass")
         if not fails:
