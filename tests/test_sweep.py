@@ -299,3 +299,50 @@ def test_the_depth_noise_scale_multiplies_sigma_and_leaves_unscaled_scenarios_as
     assert one.scenario.sensors == plain.scenario.sensors and one.params == plain.params
     assert four.scenario.sensors.camera.noise.scale == 4 and four.campaign.profile == "thesis"
     assert four.campaign.name == "sweep_depth_noise/profile=thesis,scale=4"
+
+
+def _waiter(*args, cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([str(Path(sys.executable).with_name("waiter")), *map(str, args)], cwd=cwd,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_sweeping_the_top_speed_alone_warns_naming_its_coupled_companions(tmp_path):
+    from waiter_cli.campaigns.navigation.params import PROFILES
+
+    res = _waiter("validate", "sweep_nav_speed", cwd=tmp_path)
+    assert res.returncode == 0 and "ok:" in res.stdout, res.stderr
+    (line,) = res.stderr.strip().splitlines()
+    assert line.startswith("warning: ")
+    assert "sweep_nav_speed.yaml:14: sweep: params.nav.max_vel_x varies without" in line
+    assert all(k in line for k in PROFILES["fast"] if k != "max_vel_x")
+    assert line.endswith("zip them with it, or sweep profile")
+    # waiter run campaign says it before anything runs (here --out is a file: exit 2, nothing run)
+    (tmp_path / "afile").write_text("")
+    res = _waiter("run", "campaign", "sweep_nav_speed", "--out", tmp_path / "afile", cwd=tmp_path)
+    assert res.returncode == 2
+    assert res.stderr.splitlines()[0] == line
+
+
+def test_a_sweep_that_zips_the_whole_group_or_sweeps_the_profile_is_not_warned(tmp_path):
+    from waiter_cli.campaigns.loading import load_sweep
+    from waiter_cli.campaigns.navigation.params import PROFILES
+    from waiter_cli.navigation.navparams import NavParams
+
+    safe = NavParams().model_dump()
+    head = "name: sp\nkind: navigation\nscenario: nav_cafe\ntrials: 1\nsweep:\n"
+    keys = [f"params.nav.{k}" for k in PROFILES["fast"]]
+    whole = head + "".join(f"  {k}: [{safe[k.split('.')[-1]]}, {PROFILES['fast'][k.split('.')[-1]]}]\n" for k in keys)
+    (tmp_path / "zipped.yaml").write_text(whole + f"  zip: [{', '.join(keys)}]\n")
+    (tmp_path / "profile.yaml").write_text(head + "  profile: [safe, fast]\n")
+    for name in ("zipped.yaml", "profile.yaml"):
+        res = _waiter("validate", name, cwd=tmp_path)
+        assert res.returncode == 0 and res.stderr == "", (name, res.stderr)
+    loaded = load_sweep(str(tmp_path / "zipped.yaml"))
+    assert loaded.warnings == [] and loaded.variants[1].params.nav.pf_beams == 180
+    # two of the group zipped, the rest left at the safe profile's: the rest are named
+    two = head + "  params.nav.max_vel_x: [0.35, 1.85]\n  params.nav.max_rot: [1.0, 2.5]\n" \
+                 "  zip: [params.nav.max_vel_x, params.nav.max_rot]\n"
+    (tmp_path / "two.yaml").write_text(two)
+    (warning,) = load_sweep(str(tmp_path / "two.yaml")).warnings
+    assert "params.nav.max_vel_x, params.nav.max_rot vary without" in warning
+    assert "acc_x" in warning and "max_rot," not in warning.split("companions")[1]

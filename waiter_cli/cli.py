@@ -57,6 +57,8 @@ def run_campaign_cmd(
 
     options = {"scheduler": scheduler, "dashboard": dashboard}
     sweep = load_sweep(file, trials=trials, seed=seed, profile=profile, expect=expect)
+    for line in getattr(sweep, "warnings", ()):  # e.g. a coupled parameter swept alone
+        typer.echo(line, err=True)
     if sweep is not None:
         return _run_sweep(sweep, out, workers, fresh, junit, backend, options)
     resolved = load_campaign(file, trials=trials, seed=seed, profile=profile, expect=expect)

@@ -82,6 +82,9 @@ class CampaignKind:
     # for (a campaign without configurations on another scenario runs that scenario alone;
     # see configurations.own_configurations); None: the kind runs the campaign's scenario
     default_scenario: str | None = None
+    # parameters validated only together (a name -> dotted keys under ``params``): a sweep that
+    # varies some of a group without the rest is warned (config/sweep.py: coupled_warnings)
+    coupled: dict[str, tuple[str, ...]] = {}
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None) -> BaseModel:
         """The kind's validated parameters: the profile, then the campaign's ``params`` on top.

@@ -8,6 +8,7 @@ scenario, world and map files apart for ``waiter validate``.
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from pydantic import ValidationError
@@ -20,7 +21,8 @@ from waiter_cli.config.loader import format_validation_error, read_yaml, validat
 from waiter_cli.config.resolve import find_file, load_scenario, load_world
 from waiter_cli.config.resolved import Resolved, file_digest, scenario_key
 from waiter_cli.config.scenario import Scenario
-from waiter_cli.config.sweep import LoadedSweep, Point, SweepSpec, apply_point, find_point, parse_sweep, variant_lines
+from waiter_cli.config.sweep import (LoadedSweep, Point, SweepSpec, apply_point, coupled_warnings, find_point,
+                                    parse_sweep, variant_lines)
 from waiter_cli.config.trays import tray_catalogue
 from waiter_cli.config.world import World
 from waiter_cli.errors import UserError
@@ -58,7 +60,8 @@ def load_sweep(ref: str, *, trials: int | None = None, seed: int | None = None, 
     spec = parse_sweep(data["sweep"], path, lines)
     overrides = {"trials": trials, "seed": seed, "profile": profile, "expect": expect}
     variants = [_variant(path, data, lines, spec, point, overrides) for point in spec.points()]
-    return LoadedSweep(path, variants[0].variant["sweep"], spec, variants)
+    warnings = coupled_warnings(spec, get_kind(variants[0].campaign.kind).coupled, path)
+    return LoadedSweep(path, variants[0].variant["sweep"], spec, variants, warnings)
 
 
 def _variant(path: Path, data: dict, lines: dict, spec: SweepSpec, point: Point, overrides: dict) -> Resolved:
@@ -179,7 +182,10 @@ def validate_any(path: Path) -> str:
     data, _ = read_yaml(Path(path))
     if "kind" in data:
         if "sweep" in data:
-            return f"sweep of {len(load_sweep(str(path)).variants)} campaign variants"
+            loaded = load_sweep(str(path))
+            for line in loaded.warnings:  # on stderr; the file is valid
+                print(line, file=sys.stderr)
+            return f"sweep of {len(loaded.variants)} campaign variants"
         load_campaign(str(path))
         return "campaign"
     if "image" in data and "resolution" in data:  # a ROS map_server map (from waiter map)

@@ -313,6 +313,36 @@ def find_point(spec: SweepSpec, name: str, path: Path | str) -> Point:
     raise UserError(f"--variant {name!r}: no such variant of the sweep in {path} (variants: {shown})")
 
 
+def coupled_warnings(spec: SweepSpec, coupled: dict[str, tuple[str, ...]], path: Path | str) -> list[str]:
+    """One ``warning:`` line per coupled group (a name -> dotted keys under ``params``, see
+    ``CampaignKind.coupled``) of which a sweep varies some keys but not all together: the
+    swept members of each zip group, and their companions that do not vary with them."""
+    out = []
+    for label, group in coupled.items():
+        keys = [f"params.{k}" for k in group]
+        for zipped in spec.groups:
+            swept = [spec.axes[a].key for a in zipped]
+            members = [k for k in swept if k in keys]
+            missing = [k for k in keys if k not in swept]
+            if not members or not missing:
+                continue
+            common = ".".join(_common_prefix([k.split(".") for k in keys])) + "."
+            others = ", ".join(k.removeprefix(common) for k in missing)
+            line, verb = spec.axis(members[0]).line, "vary" if len(members) > 1 else "varies"
+            out.append(f"warning: {path}:{line or ''}: sweep: {', '.join(members)} {verb} without its coupled "
+                       f"companions ({label}: {others}); zip them with it, or sweep profile")
+    return out
+
+
+def _common_prefix(parts: list[list[str]]) -> list[str]:
+    out = []
+    for level in zip(*parts):
+        if len(set(level)) != 1:
+            break
+        out.append(level[0])
+    return out
+
+
 @dataclass
 class LoadedSweep:
     """A sweep file with every variant resolved (``campaigns.loading.load_sweep``)."""
@@ -321,6 +351,7 @@ class LoadedSweep:
     name: str  # the sweep's results folder under --out (the campaign name, -PROFILE with --profile)
     spec: SweepSpec
     variants: list  # of config.resolved.Resolved, in spec.points() order
+    warnings: list[str] = field(default_factory=list)  # ``warning:`` lines (e.g. coupled_warnings)
 
     @property
     def total_trials(self) -> int:

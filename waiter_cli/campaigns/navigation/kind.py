@@ -45,7 +45,7 @@ from typing import Any
 import numpy as np
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
-from waiter_cli.campaigns.navigation.params import PROFILES, Goal, NavigationParams, make_params
+from waiter_cli.campaigns.navigation.params import COUPLED, PROFILES, Goal, NavigationParams, make_params
 from waiter_cli.navigation.navparams import NavParams
 
 
@@ -134,6 +134,7 @@ class Navigation(CampaignKind):
     default_profile = "safe"
     key_metrics = ("pos_error_mm", "yaw_error_rad", "nav_time_s", "max_speed")
     params_model = NavigationParams
+    coupled = COUPLED
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):
         return make_params(self.params_model, profile, overrides)

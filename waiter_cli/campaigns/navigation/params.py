@@ -31,6 +31,13 @@ PROFILES: dict[str, dict] = {
 }
 
 
+# parameters validated only as a set (dotted, under ``params``): the fast profile raises the
+# top speed together with the rotation speed and accelerations, the costmaps' inflation, the
+# goal tolerances, the camera, the physics step, the camera rate and the filter's beams (with
+# the safe profile's others, 1.5 and 1.85 m/s lose the localisation). A sweep that varies one
+# of them without the others gets a warning (config/sweep.py: coupled_warnings).
+COUPLED: dict[str, tuple[str, ...]] = {"the fast profile's set": tuple(f"nav.{k}" for k in PROFILES["fast"])}
+
 
 class NavConfiguration(Configuration):
     """A Table 8 case: a scenario (start pose, added objects), a goal, what must happen."""
