@@ -64,8 +64,9 @@ def test_the_integration_report_shows_the_csv_beside_waiters_failures(results):
     blocks = json.loads((results / "integration" / "tables.json").read_text())["blocks"]
     t9 = next(b for b in blocks if b.get("type") == "table" and b["caption"].startswith("Table 9"))
     body = t9["rows"]
-    thesis = [r for r in body if str(r[0]).startswith("thesis: ")]
-    assert thesis[0][:5] == [f"thesis: {conf}", tests, npass, nfail, rate_text(npass, tests)]
+    thesis = [r for r in body if r[0] == "thesis"]
+    assert thesis[0][:5] == ["thesis", tests, npass, nfail, rate_text(npass, tests)]
+    assert any(f'thesis: its one configuration, "{conf}" ({tests} trials' in n for n in t9["notes"])
     kinds = [(r[6], r[7]) for r in body[body.index(thesis[0]):]]
     assert kinds == [(r["failure_stage_reason"], int(r["failure_count"])) for r in rows]  # every kind, CSV order
     ours = {r[0]: r for r in body if str(r[0]).startswith("waiter: ")}
@@ -97,3 +98,13 @@ def test_table6_thesis_rates_come_from_its_csv():
     rows = [{"trial": i, "status": "pass", "configuration": conf} for i, conf in enumerate(thesis)]
     t = table6(rows, {})
     assert {r[0]: r[5] for r in t.rows if r[0]} == {c: rate_text(*kn) for c, kn in thesis.items()}
+
+
+def test_table8_csv_reasons_are_read_whole():
+    from waiter_cli.thesis import configurations
+
+    confs = configurations("table8_navigation_scenarios")
+    assert list(confs) == [r["configuration"] for r in _csv("table8_navigation_scenarios")]
+    assert all(None not in r for r in _csv("table8_navigation_scenarios"))  # no field split at a comma
+    assert confs["goal too close to the wall"]["failures"] == [
+        (5, "inflation layer around the walls stopped the robot before the goal (the required, safe behaviour)")]

@@ -66,16 +66,17 @@ def table9(rows: list[dict], resolved: dict) -> Table:
         for i, (cls, c) in enumerate(fails.most_common()):
             body.append((head if i == 0 else [""] * len(head)) + [cls, c])
     for i, (count, kind) in enumerate(t["failures"] or [(0, "")]):
-        head = [f"thesis: {task}", t["tests"], t["pass"], t["fail"], rate_text(t["pass"], t["tests"]), ""]
+        head = ["thesis", t["tests"], t["pass"], t["fail"], rate_text(t["pass"], t["tests"]), ""]
         body.append((head if i == 0 else [""] * len(head)) + [kind, count])
     return Table(["configuration", "tests", "pass", "fail", "pass (Wilson 95 %)", "thesis pass (Wilson 95 %)",
-                  "failure (BT leaf: skill stage: reason); thesis: its failure kinds", "count"], body,
+                  "failure", "count"], body,
                  "Table 9: perceive, pick with both arms, carry across the cafe, place on the table",
                  align=["l", "r", "r", "r", "r", "r", "l", "r"],
-                 notes=["A failure names the deepest behaviour-tree leaf that failed in the tick where the "
-                        "root failed, then the skill's stage and reason (numbers replaced by N to group).",
-                        "The thesis ran one configuration (20 trials of the whole task, its rows and failure kinds "
-                        "from thesis/table9_integration.csv); each of waiter's configurations is compared with it."])
+                 notes=["waiter's failure: the deepest behaviour-tree leaf that failed in the tick where the "
+                        "root failed, then the skill's stage and reason (numbers replaced by N to group); "
+                        "the thesis's: its failure kinds.",
+                        f"thesis: its one configuration, \"{task}\" ({t['tests']} trials; thesis/table9_integration.csv); "
+                        "each of waiter's configurations is compared with it."])
 
 
 def metrics_table(rows: list[dict]) -> Table:
