@@ -385,6 +385,10 @@ def show_cmd(scenario: str = typer.Argument(..., help="scenario name or file (e.
     typer.echo(f"wrote {out}")
 
 
+from waiter_cli.replay.cli import replay_cmd  # noqa: E402  (waiter replay: its own module)
+app.command("replay")(replay_cmd)
+
+
 def main():
     from waiter_cli.cli_errors import run
 
