@@ -87,7 +87,7 @@ class SkillLeaf(py_trees.behaviour.Behaviour):
             self.runs += 1
             self.feedback_message = "started"
             return Status.RUNNING
-        self.trial.sim.stage = self.name  # for the recording (a pick inside names its own stages)
+        self.trial.sim.node, self.trial.sim.stage = self.name, ""  # for the recording
         res = self.act()
         if failed(res):
             self.feedback_message = str(res)

@@ -9,7 +9,8 @@ world built in the trial (``Recorder.attach``), which then samples after every p
 A recorder only reads: ``getBasePositionAndOrientation`` of every body of the world and
 ``getJointStates`` of the robot's movable joints, on the trial's client. It never steps,
 draws a random number or sets anything, so a trial's row is the same with and without it.
-Each sample also keeps the world's ``stage`` (the pick stage, the BT leaf: ``SimWorld.stage``).
+Each sample also keeps what the trial is doing: ``SimWorld.stage`` (perceive, align, the pick's
+stages) behind the behaviour tree's running leaf ``SimWorld.node``, e.g. ``Pick: lift``.
 
 ``Recorder.arrays()`` is what the trial's artifacts get (keys ``motion_*``, saved with the
 row's other artifacts in ``artifacts/trial_NNNN.npz``); :func:`load_motion` reads them back.
@@ -89,7 +90,8 @@ class Recorder:
             self.quat.append(quat)
         self.q.append([s[0] for s in p.getJointStates(self.robot, self.joints, physicsClientId=c)])
         self.t.append(t)
-        self.stage.append(getattr(self.sim, "stage", ""))
+        node, stage = self.sim.node, self.sim.stage
+        self.stage.append(f"{node}: {stage}" if node and stage else node or stage)
         self.next_k = int(np.floor(t * self.rate_hz + 1e-6)) + 1
 
     def arrays(self) -> dict[str, np.ndarray]:

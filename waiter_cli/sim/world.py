@@ -139,7 +139,8 @@ class SimWorld:
     pre_step: dict = field(default_factory=dict)
     # observers called after each physics step (read-only, e.g. ``sim.recorder.Recorder``)
     post_step: dict = field(default_factory=dict)
-    stage: str = ""   # what the trial is doing now (a pick stage, a BT leaf), for recordings
+    stage: str = ""   # what the trial is doing now (a pick stage), for recordings
+    node: str = ""    # the behaviour tree's running leaf (integration), for recordings
 
     # ---------------------------------------------------------------- stepping
     def step(self, n: int = 1) -> None:
