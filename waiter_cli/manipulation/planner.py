@@ -23,6 +23,7 @@ planners (PRM*, RRT*, BIT*) planning stops at the first exact solution when
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 
@@ -78,20 +79,24 @@ def _validator_class():
             b = np.array([s2[i] for i in range(self.n)])
             if not self.is_valid(b):
                 return False
+            d = b - a
             nd = int(self.space.validSegmentCount(s1, s2))
             k = motion_steps(a, b, self.max_step)
-            self.check_step = max(self.check_step, float(np.max(np.abs(b - a))) / k)
-            for j in _bisection_order(nd)[:-1]:  # OMPL's own points (without the end)
-                if not self.is_valid(a + (b - a) * (j / nd)):
-                    return False
-            return all(self.is_valid(a + (b - a) * (j / k)) for j in _bisection_order(k)[:-1])
+            self.check_step = max(self.check_step, float(np.max(np.abs(d))) / k)
+            # OMPL's own points (a + (b - a) t, t = j / nd), then densify's (j / k), the end excluded
+            for fr in (_fractions(nd), _fractions(k)):
+                for q in a + np.outer(fr, d):
+                    if not self.is_valid(q):
+                        return False
+            return True
 
     return ReCheckValidator
 
 
-def _bisection_order(k: int) -> list[int]:
-    """1..k, the end first, then the midpoints of ever finer halvings (collisions are found
-    early, as OMPL's validator does); the end is last in the list."""
+@functools.lru_cache(maxsize=512)
+def _fractions(k: int) -> np.ndarray:
+    """j / k for j = 1 .. k-1, the midpoints of ever finer halvings first (a collision is
+    found early, as in OMPL's validator)."""
     order, seen, stride = [], {0, k}, 1
     while stride * 2 <= k:
         stride *= 2
@@ -101,7 +106,7 @@ def _bisection_order(k: int) -> list[int]:
                 seen.add(j)
                 order.append(j)
         stride //= 2
-    return order + [k]
+    return np.array(order, dtype=float) / k
 
 
 def motion_steps(a, b, max_step: float) -> int:
