@@ -111,3 +111,14 @@ def test_a_scenario_without_a_tray_is_refused_for_a_pick(write_yaml):
     with pytest.raises(UserError) as exc:
         load_campaign(str(f))
     assert str(exc.value) == f"{f}:3: scenario: scenario 'office' has no tray (a manipulation trial picks one up)"
+
+
+def test_navigation_kinds_drive_on_the_campaign_s_scenario_or_ask_for_cases(write_yaml):
+    r = load_campaign(str(write_yaml("n.yaml", "name: n\nkind: navigation\nscenario: office\ntrials: 1\n")))
+    assert (r.scenario.name, r.world.name) == ("office", "office")
+    f = write_yaml("ns.yaml", "name: ns\nkind: navigation_scenarios\nscenario: office\ntrials: 1\n"
+                              "params:\n  runs_per_configuration: 2\n")
+    with pytest.raises(UserError) as exc:
+        load_campaign(str(f))
+    assert str(exc.value) == (f"{f}:5: params.configurations: required: the cases to drive, each with a name, "
+                              "a scenario and a goal (the campaign's scenario has no goal)")

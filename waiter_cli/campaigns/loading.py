@@ -138,7 +138,8 @@ def _build(path: Path, data: dict, lines: dict, trials: int | None = None, seed:
         probe = exc.loc  # the line of the field, else of the nearest mapping holding it
         while probe and probe not in lines:
             probe = probe[:-1]
-        raise UserError(f"{path}:{lines.get(probe, '')}: {'.'.join(map(str, exc.loc))}: {exc}") from None
+        where = f"{path}:{lines[probe]}" if probe in lines else str(path)
+        raise UserError(f"{where}: {'.'.join(map(str, exc.loc))}: {exc}") from None
     except ValueError as exc:
         raise UserError(f"{path}: params: {exc}") from None
     resolved = Resolved(path, campaign, scenario, world, params, loaded)

@@ -82,6 +82,12 @@ def make_params(model: type[Strict], profile: str, overrides: dict[str, Any]) ->
     nav = deep_merge(PROFILES[profile], overrides.get("nav") or {})
     data = {**overrides, "nav": nav}
     confs = overrides.get("configurations")
+    field = model.model_fields.get("configurations")
+    if confs is None and field is not None and field.is_required():
+        from waiter_cli.campaigns.base import ParamError
+
+        raise ParamError(("params", "configurations"), "required: the cases to drive, each with a name, a scenario "
+                         "and a goal (the campaign's scenario has no goal)")
     if isinstance(confs, list):
         runs = overrides.get("runs_per_configuration", ScenariosParams.model_fields["runs_per_configuration"].default)
         confs = [_old_spelling(c, i) for i, c in enumerate(confs)]
