@@ -62,3 +62,67 @@ def test_real_plans_in_the_planning_scene_pass_the_dense_recheck():
                 assert len(densify(res.path, 0.01)) > len(res.path)
     finally:
         ps.close()
+
+
+def _closed_on_the_handles(client, model: str):
+    """The shipped scene (no jitter), both grippers reset open at the grasp the grasp search
+    picks on the true handles, then closed with 20 N on the real tray: (sim, executor)."""
+    from waiter_cli.manipulation import grasps as G
+    from waiter_cli.manipulation.params import ManipulationParams
+    from waiter_cli.sim.arm_exec import Executor
+    from waiter_cli.sim.planning_scene import PlanningScene
+    from waiter_cli.sim.robot import GRIPPER_OPEN
+    from waiter_cli.sim.world import build_world
+
+    from tests.test_manip_sim import _scene
+
+    scen, world = _scene(model)
+    sim = build_world(client, scen, world, None)
+    params = ManipulationParams()
+    h = sim.handles_in_base()
+    st = scen.robot.start
+    ps = PlanningScene(world, (st.x, st.y, st.yaw))
+    try:
+        T_tray, _ = G.tray_pose_from_handles(h["right"], h["left"], float(sim.tray_model.handles.plus_x[2]))
+        ps.set_tray(sim.tray_model.urdf, ps.base_to_world(T_tray))
+        checker = G.SequenceChecker(ps, params, np.random.default_rng(0))
+        best, _ = G.search(checker, sim.tray_model, h["right"], h["left"], params.grasps.ik_tries)
+        assert best.ok, best.reason
+    finally:
+        ps.close()
+    q = best.approach_path[-1]
+    for side, qs in (("right", q[:7]), ("left", q[7:])):
+        sim.robot.set_arm_positions(side, qs, reset=True)
+        sim.robot.set_gripper(side, GRIPPER_OPEN, reset=True)
+    ex = Executor(sim)
+    ex.prepare_grippers(params.sequence.spinning_friction, params.sequence.couple_fingers)
+    ex.wait(0.2, "settle")
+    ex.grippers(True, 20.0, params.sequence.close_s, "close")
+    return sim, ex
+
+
+def test_the_pads_squeeze_the_tray_handle_with_the_commanded_force():
+    """20 N commanded: each pad presses 20 N (+-10 %) on the handle, in the executor's steps
+    (the hold's solver iterations) and in steps at the client's 50 iterations (the carry's
+    navigator), where the force-limited finger motors squeezed only ~10 N."""
+    import pybullet as p
+
+    from waiter_cli.sim.client import open_client
+
+    for model in ("tray1", "tray2"):
+        with open_client() as client:
+            sim, ex = _closed_on_the_handles(client, model)
+            assert all(all(ex.fingers_on_tray(s)) for s in ("right", "left")), model
+            ex.wait(0.5, "hold")
+            held = {s: ex.grip_force(s) for s in ("right", "left")}
+            assert p.getPhysicsEngineParameters(physicsClientId=client)["numSolverIterations"] == 50
+            sim.step(120)  # outside the executor: the client's 50 iterations
+            carried = {s: ex.grip_force(s) for s in ("right", "left")}
+            for side in ("right", "left"):
+                for f in (held[side], carried[side]):
+                    assert abs(f - 20.0) <= 2.0, (model, side, held, carried)
+                pads = [sum(cp[9] for cp in p.getContactPoints(sim.robot.body, sim.tray_id, link, physicsClientId=client))
+                        for link in ex.finger_links[side]]
+                assert min(pads) > 15.0, (model, side, pads)  # both pads press, not one
+            ex.grippers(False, 20.0, 0.5, "release")  # opened: no squeeze left
+            assert ex.grip["right"] == 0.0 and not ex.tray_contacts()

@@ -20,6 +20,13 @@ run time (``prepare_grippers``), mechanical facts of the Cyton gripper and of it
   bar held by the other arm too it squeezed tray2 with ~3 N per side, and with the solver
   converged better (below) it held the jaws so rigidly that one finger never reached an
   off-centre bar (3 of 3 tray2 trials failed ``grasp``);
+* the grip: the fingers close on position motors (force limit ``force``, speed limit 0.05
+  m/s); once closed, the squeeze is an explicit joint force (``force`` on each finger, the
+  motors off) until they open again. A force-limited motor is a solver constraint: at the
+  client's 50 solver iterations (the carry's navigator steps) the motors of a closed gripper
+  converged to ~10 N of a commanded 20 N (pad normal forces 8-11 N per finger, measured on
+  tray1's tab; 19-21 N at 100-300 iterations); a joint force is exact at any iteration count,
+  so the pads squeeze the commanded force wherever the physics is stepped;
 * the rubber finger pads get torsional ("spinning") friction of a finite contact patch
   (mu x ~3 mm), without which a point-contact pinch cannot resist any torque about the
   closing axis;
@@ -90,6 +97,8 @@ class Executor:
                                  self.robot.links[f"{s}_arm_gripper_finger2_link"]) for s in SIDES}
         self.hold_iterations = 0
         self.holding = False       # between a close and the next open (grippers)
+        self.couple = False        # the finger linkage (prepare_grippers)
+        self.grip = {s: 0.0 for s in SIDES}  # squeeze (N per finger) applied as joint forces while closed
 
     def prepare_grippers(self, spinning_friction: float = 0.0045, couple: bool = True,
                          hold_iterations: int = HOLD_SOLVER_ITERATIONS) -> None:
@@ -103,21 +112,26 @@ class Executor:
         # the linkage is the gripper's mechanism, not the executor's: a SimWorld.pre_step hook,
         # so it acts in every step, the executor's and a navigator's or straight drive's in the
         # carry alike (one entry per robot)
-        if couple:
-            self.sim.pre_step["finger_linkage"] = self.linkage_forces
-        else:
-            self.sim.pre_step.pop("finger_linkage", None)
+        # (the grip's joint forces too: ``gripper_forces``)
+        self.couple = bool(couple)
+        self.sim.pre_step["finger_linkage"] = self.gripper_forces
 
-    def linkage_forces(self) -> None:
-        """The coupling's joint forces for the next step: -k (q1 + q2) - c (q1' + q2') on both
-        fingers (the common mode; the closing mode is the finger motors')."""
+    def gripper_forces(self) -> None:
+        """The fingers' joint forces for the next step: the coupling's -k (q1 + q2) - c (q1' +
+        q2') on both fingers (the common mode), and while a gripper is closed its squeeze,
+        +grip on finger1 and -grip on finger2 (the closing mode)."""
         b = self.robot.body
         for s in SIDES:
+            grip = self.grip[s]
+            if not (self.couple or grip):
+                continue
             f1, f2 = self.finger_links[s]
-            (q1, v1, *_), (q2, v2, *_) = p.getJointStates(b, [f1, f2], physicsClientId=self.client)
-            fc = -LINKAGE_STIFFNESS * (q1 + q2) - LINKAGE_DAMPING * (v1 + v2)
-            for link in (f1, f2):
-                p.setJointMotorControl2(b, link, p.TORQUE_CONTROL, force=fc, physicsClientId=self.client)
+            fc = 0.0
+            if self.couple:
+                (q1, v1, *_), (q2, v2, *_) = p.getJointStates(b, [f1, f2], physicsClientId=self.client)
+                fc = -LINKAGE_STIFFNESS * (q1 + q2) - LINKAGE_DAMPING * (v1 + v2)
+            for link, sign in ((f1, 1.0), (f2, -1.0)):
+                p.setJointMotorControl2(b, link, p.TORQUE_CONTROL, force=fc + sign * grip, physicsClientId=self.client)
 
     def use_table(self, name: str) -> None:
         """Count contacts with the table ``name`` (the one the tray is taken from or put on)."""
@@ -175,10 +189,26 @@ class Executor:
 
     # ------------------------------------------------------------------ grippers
     def grippers(self, close: bool, force: float, seconds: float, stage: str) -> None:
+        """Close (or open) both grippers on their motors (force limit ``force`` N) for
+        ``seconds``; a closed gripper then squeezes with ``force`` N per finger as a joint
+        force, its motors off (see the module's notes)."""
+        self.sim.pre_step.setdefault("finger_linkage", self.gripper_forces)
         for s in SIDES:
+            self.grip[s] = 0.0
             (self.robot.close_gripper if close else self.robot.open_gripper)(s, force)
         self.holding = close
         self.wait(seconds, stage)
+        if close:
+            for s in SIDES:
+                self.robot.close_gripper(s, 0.0)  # the motors off: the squeeze is the joint force
+                self.grip[s] = float(force)
+
+    def grip_force(self, side: str) -> float:
+        """The squeeze of ``side``'s fingers on the tray (N): the mean of the two fingers'
+        summed contact normal forces in the last step."""
+        return 0.5 * sum(sum(cp[9] for cp in p.getContactPoints(self.robot.body, self.sim.tray_id, link,
+                                                                physicsClientId=self.client))
+                         for link in self.finger_links[side])
 
     # ------------------------------------------------------------------ contacts
     def tray_contacts(self) -> list[tuple[str, float]]:
