@@ -126,3 +126,46 @@ def test_the_pads_squeeze_the_tray_handle_with_the_commanded_force():
                 assert min(pads) > 15.0, (model, side, pads)  # both pads press, not one
             ex.grippers(False, 20.0, 0.5, "release")  # opened: no squeeze left
             assert ex.grip["right"] == 0.0 and not ex.tray_contacts()
+
+
+def test_a_place_whose_retreat_collides_is_refused_before_lowering_and_a_normal_one_runs():
+    """One real pick of tray1, then three places on its table: a retreat that would push the
+    open fingers 3 cm into the tray (``retreat_m`` -0.03) and one out of the arms' reach
+    (0.6 m) are refused before anything moves, each Failure naming the retreat, the tray
+    still lifted; the normal place then lowers, releases, retreats and ends on the table."""
+    from waiter_cli.manipulation.params import ManipulationParams
+    from waiter_cli.manipulation.skills import ArmLog, Placed, pick, place
+    from waiter_cli.sim.client import open_client
+    from waiter_cli.sim.planning_scene import PlanningScene
+    from waiter_cli.sim.world import build_world
+    from waiter_cli.skills import Failure
+
+    from tests.test_manip_sim import _scene
+
+    seed_ompl(5)
+    scen, world = _scene("tray1")
+    with open_client() as client:
+        sim = build_world(client, scen, world, None)
+        h = sim.handles_in_base()
+        st = scen.robot.start
+        ps = PlanningScene(world, (st.x, st.y, st.yaw))
+        try:
+            picked = pick(sim, ps, ManipulationParams(), np.random.default_rng(0), h["right"], h["left"], ArmLog())
+            assert not isinstance(picked, Failure), picked
+            run, normal = picked.run, picked.run.p
+            z_held = sim.tray_pose()[2, 3]
+            for retreat_m, stage in ((-0.03, "place_collision"), (0.6, "cartesian_path")):
+                run.p = normal.model_copy(update={"sequence": normal.sequence.model_copy(update={"retreat_m": retreat_m})})
+                n0 = len(run.ex.mon.t)
+                out = place(sim, ps, picked)
+                assert isinstance(out, Failure) and out.stage == stage, out
+                assert "retreat" in out.reason and "before lowering" in out.reason, out.reason
+                assert len(run.ex.mon.t) == n0  # nothing was stepped: no lowering, no release
+                assert abs(sim.tray_pose()[2, 3] - z_held) < 1e-3 and all(run.ex.fingers_on_tray("right"))
+            run.p = normal
+            out = place(sim, ps, picked)
+            assert isinstance(out, Placed), out
+            assert "place" in run.ex.mon.stage and "retreat" in run.ex.mon.stage
+            assert abs(picked.log.metrics["final_height_err_mm"]) < 5.0
+        finally:
+            ps.close()

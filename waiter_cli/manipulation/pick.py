@@ -5,8 +5,11 @@ planning scene).
 ``PickPlace.pick``: perceived handles -> grasp search (``manipulation.grasps``: a family of
 grasp orientations per handle style, IK right pre-grasp, mirror (checked or strict) or the
 left arm's own IK, the whole Cartesian sequence checked, the best margin wins) -> OMPL plan both arms to pre-grasp -> open -> Cartesian approach
--> close -> grasp check -> synchronous lift -> hold. ``PickPlace.place``: synchronous
-lowering onto a table -> open -> retreat -> arms down (OMPL) -> final checks. Every failure
+-> close -> grasp check -> synchronous lift -> hold. ``PickPlace.place``: the place checked
+before anything moves (``_check_place``: the lowering, the release and the retreat at the
+target table reachable along their Cartesian lines and clear in the planning scene) ->
+synchronous lowering onto a table -> open -> retreat (the one executed checked first) ->
+arms down (OMPL) -> final checks. Every failure
 is decided by the simulation and raised as :class:`Abort` (stages ``ik``, ``planning``,
 ``cartesian_path``, ``handle_collision``, ``grasp``, ``unequal_arms``, ``dropped``,
 ``place_collision``); the skills return it as a ``waiter_cli.skills.Failure``.
@@ -74,6 +77,7 @@ class PickPlace:
         self.mirrored = True
         self.plans: list[PlanResult] = []
         self.first_plan = None
+        self.margin_share = 1.0  # the share of the scene margin to the tables the pick's sequence check kept
 
     # ------------------------------------------------------------------ helpers
     def _traj(self, path14, cartesian: bool):
@@ -189,6 +193,7 @@ class PickPlace:
         gp, share = self.p.grasps, (self.p.grasps.pick_margin_share if q_seed is not None else 1.0)
         pp = self.p.model_copy(update={"grasps": gp.model_copy(update={"min_joint_margin": gp.min_joint_margin * share})})
         relax = {n: -(1.0 - share) * self.scene.margin for n in self.scene.obstacles if n != "tray"}
+        self.margin_share = share
         checker = G.SequenceChecker(self.scene, pp, self.rng, padding=relax if share < 1.0 else None,
                                     start=np.concatenate([q_r0, q_l0]))
         best, verdicts = G.search(checker, self.sim.tray_model, handles_right, handles_left, gp.ik_tries,
@@ -270,6 +275,9 @@ class PickPlace:
         q_r, q_l = held.q_right, held.q_left
         extra = seq.place_overtravel_m if seq.place_until_contact else 0.0
         path = self._cartesian(q_r, q_l, (0.0, 0.0, -(seq.place_m + extra - dz)), "place")
+        T_placed = held.tray_in_base.copy()  # where the tray will stand, relative to the base (the grasp held it)
+        T_placed[2, 3] += dz
+        nominal_end = self._check_place(q_r, q_l, held, dz, T_placed)
         probe = PeakProbe(self.ex)
         guard = None
         if seq.place_until_contact:
@@ -292,14 +300,51 @@ class PickPlace:
         # --- retreat, arms down
         app_l = held.approach if held.approach_left is None else held.approach_left
         path = self._cartesian(q_r, q_l, -seq.retreat_m * held.approach, "retreat", -seq.retreat_m * app_l)
+        # the retreat as executed, checked from where the lowering stopped (the tray where the
+        # fingers let it go: the grasp's pose relative to them, as the pre-check assumed)
+        T_rel = T_placed.copy()
+        T_rel[2, 3] -= float(self.ar.fk(nominal_end[:7])[2, 3] - self.ar.fk(q_r)[2, 3])
+        self._clear(path, T_rel, "retreat from where the lowering stopped")
         q_r, q_l = self._exec(path, "retreat", True)
-        T_placed = held.tray_in_base.copy()
-        T_placed[2, 3] += dz
         if self.p.planning_scene != "table":
             self.scene.set_tray(self.sim.tray_model.urdf, self.scene.base_to_world(T_placed))
         path = self._plan(q_r, q_l, DOWN_RIGHT, mirror_right_to_left(DOWN_RIGHT), "arms down")
         self._exec(path, "down", False)
         self._final_checks(world.surface_height(table))
+
+    def _check_place(self, q_r, q_l, held: Held, dz: float, T_placed: np.ndarray) -> np.ndarray:
+        """Before the lowering starts: the lowering to where the tray meets the table (``place_m``
+        less the target's rise ``dz``; the guarded overtravel's reach is the lowering path's
+        own), the release there (the fingers open) and the retreat from it, each reachable
+        along its Cartesian line (else ``cartesian_path``) and clear of the tables in the
+        planning scene, the release and the retreat of the tray at ``T_placed`` too (else
+        ``place_collision``), with the pick's sequence check's margins; raises Abort naming
+        the segment. Returns the joints (14) at the end of that lowering."""
+        seq = self.p.sequence
+        app_l = held.approach if held.approach_left is None else held.approach_left
+        down = self._cartesian(q_r, q_l, (0.0, 0.0, -(seq.place_m - dz)), "place (checked before lowering)")
+        self._clear(down, None, "checked before lowering: the lowering", ignore=("tray",))
+        back = self._cartesian(down[-1, :7], down[-1, 7:], -seq.retreat_m * held.approach,
+                               "retreat (checked before lowering)", -seq.retreat_m * app_l)
+        self._clear(back, T_placed, "checked before lowering: the release and retreat")
+        return down[-1]
+
+    def _clear(self, path, T_tray, what: str, ignore=()) -> None:
+        """``path`` (n x 14, the fingers open) collision-free in the planning scene at the
+        pick's margins, the tray (if the scene holds it) at ``T_tray`` (base frame; None:
+        where it is); else Abort("place_collision", ...) naming ``what`` and the pair."""
+        sc = self.scene
+        if T_tray is not None and self.p.planning_scene != "table":
+            sc.set_tray(self.sim.tray_model.urdf, sc.base_to_world(T_tray))
+        sc.set_fingers(-0.010)
+        relax = {n: -(1.0 - self.margin_share) * sc.margin for n in sc.obstacles if n != "tray"} \
+            if self.margin_share < 1.0 else None
+        ok, bad = path_valid(sc.checker("both", ignore=ignore, padding=relax), path, 0.02)
+        if not ok:
+            q = densify(path, 0.02)[bad]
+            pairs = ", ".join(sorted(set(sc.collisions(q[:7], q[7:], ignore, relax)))[:2])
+            raise Abort("place_collision", f"{what} collides in the planning scene "
+                        f"{'at its start' if bad == 0 else f'{bad} steps in'} ({pairs})")
 
     def _final_checks(self, table_z: float) -> None:
         tol = self.p.tolerances
