@@ -70,7 +70,9 @@ class SequenceParams(Strict):
     place_contact_frac: float = Field(0.5, gt=0, le=1, description="share of the tray's weight on the table that ends the lowering")
     retreat_m: float = 0.054
     hold_s: float = Field(2.0, ge=0)
-    gripper_force: float = Field(20.0, gt=0)
+    gripper_force: float = Field(20.0, gt=0, description=(
+        "N per finger: the closing motors' force limit, then (closed) the squeeze each pad presses on the handle, "
+        "an explicit joint force (sim.arm_exec; a force-limited motor squeezed ~10 N of 20 at 50 solver iterations)"))
     close_s: float = Field(0.6, gt=0)
     open_s: float = Field(0.5, gt=0)
     spinning_friction: float = Field(0.0045, ge=0, description="finger pad torsional friction (m): mu x patch radius")
