@@ -73,6 +73,17 @@ def error_row(trial: int, seed: int, stage: str, reason: str, wall_s: float = 0.
     return make_row(trial, seed, TrialResult("error", {}, stage, reason), wall_s)
 
 
+RUNNER_FAILURES = ("BrokenProcessPool",)  # reasons that name the runner's failure, not the trial's
+
+
+def is_runner_failure(row: dict) -> bool:
+    """An ``error`` row that earlier waiter versions stored when the *pool* broke (its workers
+    could not start): not a measurement of the trial, so a resume runs the trial again."""
+    reason = str(row.get("failure_reason") or "")
+    return (row.get("status") == "error" and row.get("failure_stage") == "worker"
+            and any(reason.startswith(f) for f in RUNNER_FAILURES))
+
+
 def run_one(resolved, trial: int, gui: bool = False, record: bool | None = None) -> tuple[dict, dict]:
     """Run trial ``trial``; never raises for the trial's own exceptions (they become an error row).
     ``record``: its motion in the artifacts (``sim.recorder``); default: for the kept trials."""

@@ -33,7 +33,7 @@ from collections.abc import Iterator, Sequence
 from concurrent.futures import CancelledError
 
 from waiter_cli.config.resolved import Resolved
-from waiter_cli.errors import UserError
+from waiter_cli.errors import RunnerError, UserError
 
 CONNECT_TIMEOUT_S = 5
 CLOSE_TIMEOUT_S = 2
@@ -233,9 +233,12 @@ class DaskBackend:
             except KilledWorker as exc:
                 row = error_row(i, seed, "worker", f"dask worker died running the trial ({_one_line(exc)})")
             except CancelledError as exc:  # not by us (we cancel only in close): the scheduler is gone
-                raise UserError(f"lost the Dask scheduler ({_one_line(exc)}); every finished trial is saved: "
-                                "run the same command to resume") from None
+                raise RunnerError(f"lost the Dask scheduler ({_one_line(exc)}); every finished trial is saved: "
+                                  "run the same command to resume") from None
             except Exception as exc:  # e.g. a worker whose waiter cannot run the task
+                if client.status != "running":  # the cluster's failure, not the trial's: no row
+                    raise RunnerError(f"lost the Dask cluster ({_one_line(exc)}); every finished trial is saved: "
+                                      "run the same command to resume") from None
                 row = error_row(i, seed, "worker", _one_line(exc))
             fut.release()
             yield j, row, artifacts
