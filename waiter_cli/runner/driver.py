@@ -6,6 +6,14 @@ The runner owns the folder: ``run_campaign`` called from Python leaves the same 
 skips them. A changed campaign (different fingerprint) is refused unless ``fresh``. SIGINT
 and SIGTERM stop a campaign within a second or two, keeping every row (see :mod:`.interrupts`).
 ``run_many`` runs several campaigns (a sweep's variants) through one backend.
+
+One run per folder: each campaign folder is locked (:mod:`.folderlock`) for the whole run,
+so a second run into it is refused in one line naming the holder's pid. A damaged
+trials.db is rebuilt from the folder's trials.csv when campaign.yaml shows it is the same
+campaign (else refused in one line). The outputs (trials.csv, summary.json, tables, plots)
+cover every finished trial in trials.db: ``--trials N`` says how many must exist, a
+smaller N never drops finished rows (summary.json then says ``requested: N``). A runner
+failure (``RunnerError``: the pool cannot start workers) is never stored as a trial's row.
 """
 
 from __future__ import annotations
@@ -22,12 +30,14 @@ import yaml
 
 from waiter_cli.config.resolved import Resolved
 from waiter_cli.errors import Interrupted, UserError
+from waiter_cli.runner.folderlock import FolderLock
 from waiter_cli.runner.interrupts import Stop, StopOnSignal
-from waiter_cli.runner.store import ResultsStore
+from waiter_cli.runner.store import ResultsStore, damage
 from waiter_cli.runner.outputs import write_outputs
 
 OUTPUTS = ("trials.db", "trials.db-wal", "trials.db-shm", "trials.csv", "summary.json", "table.md", "table.tex",
-           "tables.json", "provenance.json", "campaign.yaml", "plots", "artifacts", "worker.log")
+           "tables.json", "provenance.json", "campaign.yaml", "plots", "artifacts", "worker.log",
+           "trials.db.damaged", "trials.db.damaged-wal", "trials.db.damaged-shm")
 
 
 @dataclass
@@ -50,18 +60,75 @@ def campaign_dir(out_root: Path, resolved: Resolved) -> Path:
 
 def check_folder(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
     """Refuse ``out_dir`` when it holds results of another version of the campaign (unless
-    ``fresh``), or a sweep (``sweep.json``) where a single campaign would write."""
+    ``fresh``), or a sweep (``sweep.json``) where a single campaign would write. A damaged
+    trials.db passes only if :func:`repair` can rebuild it (else one line saying what to do)."""
     if resolved.variant is None and (out_dir / "sweep.json").exists():
         raise UserError(f"{out_dir}: holds the variants of a sweep called {resolved.campaign.name!r}; "
                         f"choose another --out for campaign {resolved.campaign.name!r}")
     db_path = out_dir / "trials.db"
     if db_path.exists() and not fresh:
+        problem = damage(db_path)
+        if problem is not None:
+            _repairable(out_dir, resolved, problem)
+            return
         with ResultsStore(db_path) as store:
             old = store.get_meta("fingerprint")
         if old is not None and old != resolved.fingerprint():
             raise UserError(f"{out_dir}: holds results of a different version of campaign "
                             f"{resolved.campaign.name!r} (the campaign, scenario or parameters changed); "
                             f"re-run with --fresh to discard them, or choose another --out")
+
+
+def folder_fingerprint(out_dir: Path) -> str | None:
+    """The fingerprint of the campaign in ``out_dir/campaign.yaml`` (as ``Resolved.fingerprint``
+    computes it), or None if there is no readable campaign.yaml."""
+    import hashlib
+    import json
+
+    from waiter_cli.config.resolved import NOT_FINGERPRINTED
+
+    try:
+        d = yaml.safe_load((out_dir / "campaign.yaml").read_text())
+        d.pop("waiter_version", None)
+        for key in NOT_FINGERPRINTED:
+            d["campaign"].pop(key, None)
+    except (OSError, yaml.YAMLError, AttributeError, KeyError, TypeError):
+        return None
+    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _repairable(out_dir: Path, resolved: Resolved, problem: str) -> None:
+    """A damaged trials.db can be rebuilt from trials.csv only when that reads and the folder's
+    campaign.yaml is this campaign (same fingerprint); else a UserError saying what to do."""
+    from waiter_cli.runner.store import csv_rows
+
+    db = out_dir / "trials.db"
+    if folder_fingerprint(out_dir) != resolved.fingerprint():
+        raise UserError(f"{db}: damaged ({problem}), and {out_dir / 'campaign.yaml'} is missing or of another "
+                        "version of the campaign, so trials.csv cannot replace it; re-run with --fresh or "
+                        "choose another --out")
+    try:
+        csv_rows(out_dir / "trials.csv")
+    except (OSError, ValueError, KeyError) as exc:
+        raise UserError(f"{db}: damaged ({problem}), and {out_dir / 'trials.csv'} cannot replace it "
+                        f"({type(exc).__name__}: {exc}); re-run with --fresh or choose another --out") from None
+
+
+def repair(out_dir: Path, resolved: Resolved) -> None:
+    """Rebuild a damaged trials.db from trials.csv (checked by :func:`_repairable`), saying so
+    in one line on stderr; the damaged file is kept as trials.db.damaged."""
+    import sys
+
+    from waiter_cli.runner.store import rebuild_from_csv
+
+    db = out_dir / "trials.db"
+    problem = damage(db)
+    if problem is None:
+        return
+    _repairable(out_dir, resolved, problem)
+    n = rebuild_from_csv(db, out_dir / "trials.csv", resolved.fingerprint())
+    print(f"warning: {db}: damaged ({problem}); rebuilt from trials.csv ({n} trials), the damaged file kept as "
+          f"{db.name}.damaged", file=sys.stderr, flush=True)
 
 
 def remove_outputs(folder: Path, names) -> None:
@@ -75,13 +142,19 @@ def remove_outputs(folder: Path, names) -> None:
 
 
 def prepare(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
+    """Make ``out_dir`` ready (its lock held): checked, emptied (``fresh``) or repaired, with
+    rows that record a runner failure rather than a trial dropped (they run again)."""
+    from waiter_cli.runner.worker import is_runner_failure
+
     check_folder(out_dir, resolved, fresh)
     db_path = out_dir / "trials.db"
     if fresh:
         remove_outputs(out_dir, OUTPUTS)
     out_dir.mkdir(parents=True, exist_ok=True)
+    repair(out_dir, resolved)
     with ResultsStore(db_path) as store:
         store.set_meta("fingerprint", resolved.fingerprint())
+        store.discard([r["trial"] for r in store.rows() if is_runner_failure(r)])
     (out_dir / "campaign.yaml").write_text(yaml.safe_dump(resolved.as_dict(), sort_keys=False))
 
 
@@ -133,32 +206,47 @@ def run_many(campaigns: list[Resolved], out_root: Path, workers: int | None = No
     runner = make_backend(backend, **options)  # a bad backend or scheduler is refused before anything is written
     totals = [r.campaign.trials for r in campaigns]
     try:
-        for d, r in zip(dirs, campaigns):
-            check_folder(d, r, fresh)  # every folder before any is written
-        for d, r in zip(dirs, campaigns):
-            prepare(d, r, fresh)
-        with StopOnSignal() as stop:
-            with contextlib.ExitStack() as stack:
-                stores = [stack.enter_context(ResultsStore(d / "trials.db")) for d in dirs]
-                jobs, skipped = [], []
-                for k, (store, total) in enumerate(zip(stores, totals)):
-                    done = store.done()
-                    pending = [i for i in range(total) if i not in done]
-                    skipped.append(total - len(pending))
-                    if on_start:
-                        finished = [r["status"] for r in store.rows() if r["trial"] < total]
-                        on_start(k, total, {s: finished.count(s) for s in ("pass", "fail", "error")})
-                    jobs += [(k, i) for i in pending]
-                if jobs:
-                    _run_pending(runner, campaigns, jobs, dirs, stores, on_row, stop)
-                rows = [[r for r in store.rows() if r["trial"] < total] for store, total in zip(stores, totals)]
-            infos = [RunInfo(d, total, skip, rs, write_outputs(d, r.as_dict(), rs, total))  # after an interrupt too
-                     for d, r, total, skip, rs in zip(dirs, campaigns, totals, skipped, rows)]
+        with contextlib.ExitStack() as locks:
+            for d in dirs:  # one run per folder: a second one is refused (exit 2) naming the holder
+                locks.enter_context(FolderLock(d))
+            for d, r in zip(dirs, campaigns):
+                check_folder(d, r, fresh)  # every folder before any is written
+            for d, r in zip(dirs, campaigns):
+                prepare(d, r, fresh)
+            with StopOnSignal() as stop:
+                with contextlib.ExitStack() as stack:
+                    stores = [stack.enter_context(ResultsStore(d / "trials.db")) for d in dirs]
+                    jobs, skipped = [], []
+                    for k, (store, total) in enumerate(zip(stores, totals)):
+                        done = store.done()
+                        pending = [i for i in range(total) if i not in done]
+                        skipped.append(total - len(pending))
+                        if on_start:
+                            finished = [r["status"] for r in store.rows() if r["trial"] < total]
+                            on_start(k, total, {s: finished.count(s) for s in ("pass", "fail", "error")})
+                        jobs += [(k, i) for i in pending]
+                    if jobs:
+                        _run_pending(runner, campaigns, jobs, dirs, stores, on_row, stop)
+                    rows = [store.rows() for store in stores]  # every finished trial, also beyond --trials
+                covered = [len(set(range(total)) | {r["trial"] for r in rs}) for total, rs in zip(totals, rows)]
+                infos = [RunInfo(d, n, skip, rs, _requested(d, write_outputs(d, r.as_dict(), rs, n), total))
+                         for d, r, n, total, skip, rs in zip(dirs, campaigns, covered, totals, skipped, rows)]
     finally:
         runner.close()
     if stop.stopped:
-        raise Interrupted(stop.signum, sum(len(rs) for rs in rows), sum(totals))
+        raise Interrupted(stop.signum, sum(len(rs) for rs in rows), sum(covered), infos)
     return infos
+
+
+def _requested(out_dir: Path, summary: dict, requested: int) -> dict:
+    """The outputs cover every finished trial in trials.db; when those go beyond ``--trials``
+    (an earlier, larger run), summary.json notes how many this run asked for."""
+    if summary.get("trials", requested) > requested:
+        import json
+
+        summary["requested"] = requested
+        (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    return summary
 
 
 def _run_pending(runner, campaigns: list[Resolved], jobs: list[tuple[int, int]], dirs: list[Path],
