@@ -47,7 +47,8 @@ class CampaignReport:
     checks: list[Check] = field(default_factory=list)
     properties: dict[str, str] = field(default_factory=dict)
     timestamp: datetime | None = None
-    problem: str = ""  # the campaign could not run: one <error type="bad input"> testcase
+    problem: str = ""  # the campaign could not run (or was interrupted): one <error> testcase
+    problem_type: str = "bad input"  # its type: "bad input" or "interrupted"
 
 
 def testsuite(rep: CampaignReport, index: int, hostname: str) -> ET.Element:
@@ -78,7 +79,7 @@ def testsuite(rep: CampaignReport, index: int, hostname: str) -> ET.Element:
     if rep.problem:
         case = ET.Element("testcase", name="campaign", classname=rep.name, time="0.000")
         msg = _text(rep.problem)
-        ET.SubElement(case, "error", type="bad input", message=msg).text = msg
+        ET.SubElement(case, "error", type=rep.problem_type, message=msg).text = msg
         errors += 1
         cases.append(case)
     stamp = (rep.timestamp or datetime.now()).strftime("%Y-%m-%dT%H:%M:%S")

@@ -6,6 +6,11 @@ mistake anywhere in the suite is exit 2 with nothing run. A campaign that cannot
 (e.g. ``--out`` holds results of another version of it) is reported, counts as exit 2 for
 the suite, and the others still run. The suite's exit code is the worst of its campaigns'
 (:func:`waiter_cli.runner.expectations.worst`).
+
+An interrupt (SIGINT/SIGTERM) stops the suite after the running campaign has written its
+folder; suite.json (``interrupted``, exit code 130/143) and, if asked, the JUnit file are
+then written with every finished trial (the interrupted campaign's too, the campaigns not
+reached as ``interrupted`` entries) before the interrupt propagates.
 """
 
 from __future__ import annotations
@@ -19,7 +24,7 @@ from pathlib import Path
 from waiter_cli.config.resolved import Resolved
 from waiter_cli.config.resolve import find_file
 from waiter_cli.config.suite import Suite, load_suite_file
-from waiter_cli.errors import UserError
+from waiter_cli.errors import Interrupted, UserError
 from waiter_cli.runner.expectations import BAD_INPUT, Check, exit_code, judge, record, worst
 
 
@@ -93,12 +98,14 @@ def load_suite(ref: str, trials: int | None = None) -> LoadedSuite:
 
 def run_suite(loaded: LoadedSuite, out_root: Path, workers: int | None = None, fresh: bool = False,
               on_campaign: Callable[[int, Resolved], tuple[Callable, Callable]] | None = None,
-              report: bool = True) -> tuple[list[CampaignOutcome], Path | None]:
+              report: bool = True, junit: Path | None = None) -> tuple[list[CampaignOutcome], Path | None]:
     """Run every campaign of ``loaded`` into ``out_root`` (resuming each), judge it, write
     ``out_root/suite.json`` and (``report``) the report over ``out_root``; returns the
     outcomes and the report's path (None if not written).
     ``on_campaign(i, resolved)`` returns the driver's ``(on_start, on_row)`` for campaign i.
-    An interrupt (``waiter_cli.errors.Interrupted``) stops the suite and propagates."""
+    An interrupt (``waiter_cli.errors.Interrupted``) stops the suite: suite.json and (``junit``,
+    the path the CLI writes at the end) the JUnit file are written for the trials so far, then
+    it propagates."""
     from waiter_cli.runner.driver import campaign_dir, run_campaign
 
     out_root = Path(out_root)
@@ -113,6 +120,9 @@ def run_suite(loaded: LoadedSuite, out_root: Path, workers: int | None = None, f
         except UserError as exc:
             outcomes.append(CampaignOutcome(r, code=BAD_INPUT, problem=str(exc), wall_s=time.perf_counter() - t0))
             continue
+        except Interrupted as exc:
+            _interrupted(loaded, out_root, outcomes, i, exc, time.perf_counter() - t0, junit)
+            raise
         checks, code = conclude(r, info)
         outcomes.append(CampaignOutcome(r, info, checks, code, wall_s=time.perf_counter() - t0))
     write_suite_json(out_root, loaded, outcomes)
@@ -124,12 +134,29 @@ def run_suite(loaded: LoadedSuite, out_root: Path, workers: int | None = None, f
     return outcomes, path
 
 
+def _interrupted(loaded: LoadedSuite, out_root: Path, outcomes: list[CampaignOutcome], i: int, exc: Interrupted,
+                 wall_s: float, junit: Path | None) -> None:
+    """Campaign ``i`` was interrupted: record it (its rows so far) and the campaigns not reached,
+    then write suite.json and the JUnit file."""
+    info = exc.infos[0] if exc.infos else None
+    outcomes.append(CampaignOutcome(loaded.campaigns[i], info, code=exc.exit_code, problem=str(exc), wall_s=wall_s))
+    for r in loaded.campaigns[i + 1:]:
+        outcomes.append(CampaignOutcome(r, code=exc.exit_code, problem="not run: the suite was interrupted"))
+    write_suite_json(out_root, loaded, outcomes, interrupted=exc.exit_code)
+    if junit is not None:
+        from waiter_cli.runner.junit import write_junit
+
+        write_junit(junit, junit_reports(outcomes))
+
+
 def suite_code(outcomes: list[CampaignOutcome]) -> int:
     return worst([o.code for o in outcomes])
 
 
-def write_suite_json(out_root: Path, loaded: LoadedSuite, outcomes: list[CampaignOutcome]) -> Path:
-    """``out_root/suite.json``: per campaign its folder, counts, wall time, checks and exit code."""
+def write_suite_json(out_root: Path, loaded: LoadedSuite, outcomes: list[CampaignOutcome],
+                     interrupted: int | None = None) -> Path:
+    """``out_root/suite.json``: per campaign its folder, counts, wall time, checks and exit code;
+    ``interrupted``: the suite was stopped by a signal, this is its exit code (130/143)."""
     entries = []
     for o in outcomes:
         s = o.info.summary if o.info is not None else {}
@@ -137,8 +164,10 @@ def write_suite_json(out_root: Path, loaded: LoadedSuite, outcomes: list[Campaig
                         "trials": o.resolved.campaign.trials, **{k: s.get(k) for k in ("pass", "fail", "error")},
                         "wall_s": round(o.wall_s, 3), "expectations": [c.as_dict() for c in o.checks],
                         "exit_code": o.code, **({"problem": o.problem} if o.problem else {})})
-    doc = {"suite": loaded.suite.name, "file": str(loaded.path), "exit_code": suite_code(outcomes),
-           "campaigns": entries}
+    doc = {"suite": loaded.suite.name, "file": str(loaded.path),
+           "exit_code": interrupted if interrupted is not None else suite_code(outcomes), "campaigns": entries}
+    if interrupted is not None:
+        doc["interrupted"] = True
     out_root.mkdir(parents=True, exist_ok=True)
     path = out_root / "suite.json"
     path.write_text(json.dumps(doc, indent=2, default=str) + "\n")
@@ -151,8 +180,11 @@ def junit_reports(outcomes: list[CampaignOutcome]) -> list:
 
     reps = []
     for o in outcomes:
+        kind = "interrupted" if o.code > 128 else "bad input"
         if o.info is not None:
-            reps.append(campaign_report(o.resolved.as_dict(), o.info.rows, o.checks))
+            rep = campaign_report(o.resolved.as_dict(), o.info.rows, o.checks)
+            rep.problem, rep.problem_type = o.problem, kind
+            reps.append(rep)
         else:
-            reps.append(CampaignReport(o.name, [], [], problem=o.problem))
+            reps.append(CampaignReport(o.name, [], [], problem=o.problem, problem_type=kind))
     return reps
