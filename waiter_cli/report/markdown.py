@@ -6,6 +6,9 @@ then one section per thesis table in table order, each campaign with its tables,
 to its trials.csv and its provenance, then "Other campaigns" (kinds that are no thesis table),
 then "Sweeps": each sweep's comparison (:mod:`waiter_cli.report.sweeps`) and its variants.
 A sweep's variants never stand in for a thesis table's campaigns (nor appear among them).
+The overview's pass rates are also drawn (``report_overview.png``, :mod:`waiter_cli.report.overview_plot`);
+each plot has its sentence (:mod:`waiter_cli.report.captions`); recorded trials get clips
+(:mod:`waiter_cli.report.clips`: linked MP4s, rendered by the ``render`` a caller passes).
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from waiter_cli.errors import UserError
+from waiter_cli.report.clips import Render, clip_blocks
 from waiter_cli.report.folders import Campaign, find_campaigns
 from waiter_cli.report.table import MISSING, Block, Bullets, Heading, Image, Paragraph, Table, from_dict
 
@@ -75,8 +79,24 @@ def _partial(c: Campaign) -> str:
     return f"; **{c.partial}**{held}{ran}"
 
 
-def campaign_section(c: Campaign, level: int = 2) -> list[Block]:
-    """One campaign: heading, what ran, counts, tables, failures, plots and provenance."""
+def plot_blocks(c: Campaign) -> list[Block]:
+    """The folder's plots, each with its sentence; a kind's failure breakdown only when a trial
+    did not pass (a sentence instead)."""
+    from waiter_cli.report.captions import FAILURE_PLOTS, NO_FAILURES, caption
+
+    s = c.summary or {}
+    failures = FAILURE_PLOTS.get(c.kind)
+    none_failed = failures is not None and not s.get("fail") and not s.get("error")
+    out: list[Block] = []
+    for png in sorted((c.path / "plots").glob("*.png")):
+        if none_failed and png.name == failures:
+            continue  # a stale file from an earlier run
+        out.append(Image(f"{c.rel.as_posix()}/plots/{png.name}", png.stem, caption(c.kind, png.name)))
+    return out + ([Paragraph(NO_FAILURES)] if none_failed else [])
+
+
+def campaign_section(c: Campaign, level: int = 2, render: Render | None = None) -> list[Block]:
+    """One campaign: heading, what ran, counts, tables, failures, plots, clips and provenance."""
     rel = c.rel.as_posix()
     scenario = (c.resolved.get("scenario") or {}).get("name", MISSING)
     csv = f"[{rel}/trials.csv]({rel}/trials.csv)" if (c.path / "trials.csv").exists() else "no trials.csv"
@@ -94,12 +114,14 @@ def campaign_section(c: Campaign, level: int = 2) -> list[Block]:
     listed = any(isinstance(b, Paragraph) and b.text == "Failed trials:" for b in tables)
     if s.get("failures") and not listed:  # the kind's own list of failed trials is enough
         doc += [Paragraph("Failures:"), Bullets([f"{k} ({v})" for k, v in s["failures"].items()])]
-    doc += [Image(f"{rel}/plots/{png.name}", png.stem) for png in sorted((c.path / "plots").glob("*.png"))]
+    doc += plot_blocks(c) + clip_blocks(c, render)
     return doc + [provenance_table(c)]
 
 
-def report_document(root: Path, campaigns: list[Campaign]) -> list[Block]:
+def report_document(root: Path, campaigns: list[Campaign], render: Render | None = None) -> list[Block]:
+    """The whole report; draws ``root/report_overview.png``; ``render`` makes missing clips."""
     from waiter_cli.report.overview import THESIS_TABLES, ordered, overview
+    from waiter_cli.report.overview_plot import CAPTION, FILE, overview_figure
     from waiter_cli.report.sweeps import find_sweeps, sweep_blocks
 
     date = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
@@ -111,6 +133,8 @@ def report_document(root: Path, campaigns: list[Campaign]) -> list[Block]:
                         Paragraph(f"{n} campaign folder{'s' if n != 1 else ''}{in_sweeps} under "
                                   f"`{Path(root).resolve()}`, reported {date}."),
                         overview(campaigns)]
+    if overview_figure(campaigns, Path(root) / FILE) is not None:
+        doc.append(Image(FILE, "overview: pass rates", CAPTION))
     placed: set[int] = set()
     for spec in THESIS_TABLES:
         doc.append(Heading(spec.label, 1))
@@ -119,30 +143,31 @@ def report_document(root: Path, campaigns: list[Campaign]) -> list[Block]:
             doc.append(Paragraph(f"Not run: no campaign of kind `{spec.kind}` under this folder."))
         for c in mine:
             placed.add(id(c))
-            doc += campaign_section(c)
+            doc += campaign_section(c, render=render)
     others = [c for c in campaigns if id(c) not in placed]
     if others:
         doc.append(Heading("Other campaigns", 1))
         for c in others:
-            doc += campaign_section(c)
+            doc += campaign_section(c, render=render)
     if sweeps:
         doc.append(Heading("Sweeps", 1))
         for s in sweeps:
             doc += [Heading(f"Sweep {s.name}", 2), *sweep_blocks(s)]
             for _, c in s.variants:
-                doc += campaign_section(c, level=3)
+                doc += campaign_section(c, level=3, render=render)
     return doc
 
 
-def write_report(root: Path) -> Path:
-    """Write ``root/report.md`` and ``root/report.html``; returns the Markdown's path."""
+def write_report(root: Path, render: Render | None = None) -> Path:
+    """Write ``root/report.md`` and ``root/report.html``; returns the Markdown's path. ``render(folder,
+    trial, out)`` writes a missing clip (without it, only the clips already cached are shown)."""
     root = Path(root)
     if not root.is_dir():
         raise UserError(f"{root}: no such folder")
     campaigns = find_campaigns(root)
     if not campaigns:
         raise UserError(f"{root}: no campaign results found (folders with a campaign.yaml)")
-    doc = report_document(root, campaigns)
+    doc = report_document(root, campaigns, render)
     from waiter_cli.report.render import to_html, to_markdown
 
     out = root / "report.md"

@@ -38,10 +38,19 @@ class Measure:
         """The campaign's value and verdict for this row ("" when the row is another run's combination)."""
         if self.only is not None and run_key(c) != self.only:
             return ["", ""]
-        if self.needs is not None and c.configurations and self.needs not in c.configurations_run:
+        v = self.value(c)
+        if v is None:
             return [NOT_RUN, ""]
-        v = self.ours(c)
         return [self.text(v, len(c.rows)), self.verdict(v).text()]
+
+    def value(self, c: Campaign) -> Value | None:
+        """The campaign's value for this row; None when the row is not the campaign's (another
+        run's combination, or a configuration it did not run)."""
+        if self.only is not None and run_key(c) != self.only:
+            return None
+        if self.needs is not None and c.configurations and self.needs not in c.configurations_run:
+            return None
+        return self.ours(c)
 
     @property
     def is_rate(self) -> bool:

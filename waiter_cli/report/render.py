@@ -15,7 +15,7 @@ import re
 from pathlib import Path
 from typing import Callable
 
-from waiter_cli.report.table import Block, Bullets, Heading, Html, Image, Paragraph, Table
+from waiter_cli.report.table import Block, Bullets, Heading, Html, Image, Paragraph, Table, Video
 
 LONG = 30  # tables with more rows become LaTeX longtables (they break across pages) and fold in HTML
 LONG_CELL = 32  # text cells longer than this become numbered notes in the terminal
@@ -84,7 +84,9 @@ def to_markdown(blocks: list[Block]) -> str:
         elif isinstance(b, Bullets):
             parts.append("\n".join(f"- {it}" for it in b.items))
         elif isinstance(b, Image):
-            parts.append(f"![{b.alt}]({b.src})")
+            parts.append(f"![{b.alt}]({b.src})" + (f"\n\n*{b.caption}*" if b.caption else ""))
+        elif isinstance(b, Video):
+            parts.append(f"[{b.caption or 'clip'}]({b.src}) (MP4)")
         elif isinstance(b, Table):
             parts.append("\n".join(_md_table(b)))
         elif isinstance(b, Html) and b.text:
@@ -142,7 +144,9 @@ def to_latex(blocks: list[Block]) -> str:
         elif isinstance(b, Image):
             out += ["\\begin{figure}[htbp]\\centering",
                     f"  \\includegraphics[width=\\linewidth]{{{b.src}}}",
-                    f"  \\caption{{{_tex_inline(b.alt)}}}", "\\end{figure}", ""]
+                    f"  \\caption{{{_tex_inline(b.caption or b.alt)}}}", "\\end{figure}", ""]
+        elif isinstance(b, Video):
+            out += [f"{_tex_inline(b.caption or 'clip')} (\\texttt{{{_tex_plain(b.src)}}})", ""]
         elif isinstance(b, Table):
             out += _tex_table(b)
         elif isinstance(b, Html) and b.text:
@@ -163,6 +167,7 @@ _CSS = ("body{font-family:system-ui,sans-serif;max-width:90em;margin:1.5em auto;
         "details{margin:.6em 0}summary{cursor:pointer;color:#245;font-weight:600}"
         "p.note{font-size:85%;color:#555;margin:.2em 0;max-width:70em}"
         "figure{margin:1em 0}img{max-width:100%;max-height:720px}figcaption{font-size:85%;color:#555}"
+        "video{max-width:100%;width:480px}"
         "code{background:#f4f4f4;padding:0 .2em}")
 
 
@@ -201,7 +206,8 @@ def _img_src(src: str, base: Path | None) -> str:
 
 
 def to_html(blocks: list[Block], title: str = "waiter report", base: Path | None = None) -> str:
-    """A standalone page; with ``base``, images (paths relative to it) are embedded as data URIs."""
+    """A standalone page; with ``base``, images (paths relative to it) are embedded as data URIs.
+    Videos stay linked files (relative paths): clips are large and already cached as files."""
     out = ["<!doctype html>", "<html><head><meta charset=\"utf-8\">", f"<title>{html.escape(title)}</title>",
            f"<style>{_CSS}</style></head><body>"]
     for b in blocks:
@@ -215,7 +221,10 @@ def to_html(blocks: list[Block], title: str = "waiter report", base: Path | None
             out.append("<ul>" + "".join(f"<li>{_html_inline(it)}</li>" for it in b.items) + "</ul>")
         elif isinstance(b, Image):
             out.append(f"<figure><img src=\"{html.escape(_img_src(b.src, base))}\" alt=\"{html.escape(b.alt)}\">"
-                       f"<figcaption>{_html_inline(b.alt)}</figcaption></figure>")
+                       f"<figcaption>{_html_inline(b.caption or b.alt)}</figcaption></figure>")
+        elif isinstance(b, Video):  # a linked file (clips are large): preload only its metadata
+            out.append(f"<figure><video controls muted preload=\"metadata\" src=\"{html.escape(b.src)}\"></video>"
+                       f"<figcaption>{_html_inline(b.caption)}</figcaption></figure>")
         elif isinstance(b, Table):
             out += _html_table(b)
         elif isinstance(b, Html):
@@ -307,6 +316,8 @@ def to_terminal(blocks: list[Block]) -> list:
             out.append(Text("\n").join(Text("• ") + _rich_text(it) for it in b.items))
         elif isinstance(b, Image):
             out.append(_rich_text(f"[image {b.alt}: {b.src}]", "dim"))
+        elif isinstance(b, Video):
+            out.append(_rich_text(f"[clip {b.caption}: {b.src}]", "dim"))
         elif isinstance(b, Table):
             out.append(TerminalTable(b))
         elif isinstance(b, Html) and b.text:

@@ -1,7 +1,7 @@
 """The document model of waiter's tables and reports: a document is a list of blocks.
 
-Blocks are plain dataclasses (``Heading``, ``Paragraph``, ``Bullets``, ``Image``, ``Table``,
-``Html``: raw HTML with a text form for the other formats);
+Blocks are plain dataclasses (``Heading``, ``Paragraph``, ``Bullets``, ``Image``, ``Video``,
+``Table``, ``Html``: raw HTML with a text form for the other formats);
 text in them may hold inline ```code```, ``**bold**`` and ``[text](href)`` spans. Table
 cells are strings, numbers or None; numbers keep their value (``tables.json`` is data)
 and are formatted when rendered (``Table.digits``). Renderers: :mod:`waiter_cli.report.render`.
@@ -35,8 +35,20 @@ class Bullets:
 
 @dataclass
 class Image:
+    """A picture; ``caption`` (a sentence) is shown under it, else ``alt``."""
+
     src: str
     alt: str = ""
+    caption: str = ""
+
+
+@dataclass
+class Video:
+    """A clip (an MP4 file, ``src`` relative to the document), shown with ``caption`` under it:
+    a ``<video>`` in HTML, a link elsewhere."""
+
+    src: str
+    caption: str = ""
 
 
 @dataclass
@@ -76,9 +88,9 @@ class Html:
     text: str = ""
 
 
-Block = Union[Heading, Paragraph, Bullets, Image, Table, Html]
+Block = Union[Heading, Paragraph, Bullets, Image, Video, Table, Html]
 TYPES: dict[str, type] = {"heading": Heading, "paragraph": Paragraph, "bullets": Bullets, "image": Image,
-                          "table": Table, "html": Html}
+                          "video": Video, "table": Table, "html": Html}
 
 
 def num(v) -> float | None:

@@ -1,0 +1,101 @@
+"""``waiter report DIR [--no-clips]``: the report with clips of recorded trials.
+
+The report layer (:mod:`waiter_cli.report`) chooses the trials and embeds the clips; rendering
+needs the replay layer above it, so it is passed down from here: :func:`render_clip` plays a
+recording back (``waiter_cli.replay``) as a short MP4, at most ``MAX_SECONDS`` long (a longer
+trial is sped up; the overlay's clock shows simulated time), its last frame held for
+``HOLD_S`` so the outcome banner can be read.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable
+
+FPS = 10.0
+MAX_SECONDS = 20.0
+HOLD_S = 1.5
+
+
+def clip_times(duration: float, fps: float = FPS, max_seconds: float = MAX_SECONDS):
+    """The simulated times of a clip's frames: real time up to ``max_seconds``, else evenly spread."""
+    import numpy as np
+
+    n = min(int(np.floor(duration * fps + 1e-6)) + 1, int(round(max_seconds * fps)) + 1)
+    return np.linspace(0.0, duration, max(n, 1))
+
+
+def render_clip(folder: Path, trial: int, out: Path, view: str = "top", fps: float = FPS,
+                max_seconds: float = MAX_SECONDS, progress: Callable[[int, int], None] | None = None) -> int:
+    """Write trial ``trial`` of results folder ``folder`` as an H.264 MP4 ``out`` (through a
+    ``.part`` file); the frames written. ``progress(done, total)`` after each rendered frame."""
+    import imageio.v2 as imageio
+    import numpy as np
+
+    from waiter_cli.runner.worker import quiet_fds
+
+    with quiet_fds():  # pybullet prints on import and connect
+        from waiter_cli.replay.scene import load_trial, trial_scene
+        from waiter_cli.replay.video import Overlay
+        from waiter_cli.sim.playback import Playback, ViewCamera
+
+        info = load_trial(folder, trial)
+        m = info.motion
+        times = clip_times(m.duration, fps, max_seconds)
+        samples = np.clip(np.searchsorted(m.t, times + 1e-9, side="right") - 1, 0, len(m.t) - 1)
+        pb = Playback(*trial_scene(info.campaign, info.trial), m)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.stem + ".part" + out.suffix)
+    try:
+        cam, overlay = ViewCamera(view, pb), Overlay(info.trial, info.row, m.duration)
+        writer = imageio.get_writer(tmp, format="FFMPEG", fps=fps, codec="libx264", pixelformat="yuv420p",
+                                    macro_block_size=8, quality=6, ffmpeg_log_level="error")
+        try:
+            frame = None
+            for f, (t, i) in enumerate(zip(times, samples)):
+                pb.show(int(i))
+                frame = overlay.draw(cam.render(float(t)), float(t), m.stage[i])
+                writer.append_data(frame)
+                if progress is not None:
+                    progress(f + 1, len(times))
+            for _ in range(int(HOLD_S * fps)):
+                writer.append_data(frame)
+        finally:
+            writer.close()
+        tmp.replace(out)
+    finally:
+        pb.close()
+        tmp.unlink(missing_ok=True)
+    return len(times) + int(HOLD_S * fps)
+
+
+def report(folder: Path, clips: bool = True) -> Path:
+    """Write FOLDER's report; with ``clips``, render the missing clips first (a progress bar on stderr)."""
+    import os
+
+    from waiter_cli.report.clips import todo
+    from waiter_cli.report.folders import find_campaigns
+    from waiter_cli.report.markdown import write_report
+
+    if not clips or not Path(folder).is_dir():
+        return write_report(folder)
+    pending = todo(find_campaigns(Path(folder)))
+    if not pending:
+        return write_report(folder, render=lambda *a: None)
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    console = Console(file=os.fdopen(os.dup(2), "w"), stderr=True)  # quiet_fds silences fd 2 itself
+    with Progress(TextColumn("clips {task.fields[now]}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  console=console, transient=True) as bar:
+        task = bar.add_task("clips", total=len(pending), now="")
+        done = [0]
+
+        def render(path: Path, trial: int, out: Path) -> None:
+            bar.update(task, now=f"{path.name} trial {trial}")
+            render_clip(path, trial, out)
+            done[0] += 1
+            bar.update(task, completed=done[0])
+
+        return write_report(folder, render=render)
