@@ -224,11 +224,13 @@ def _tilt_plot(plt, rows, loaded, out_dir):
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
     colours = {"pick": "tab:blue", "carry": "tab:orange", "place": "tab:green"}
     first = True
-    for a in loaded.values():
+    confs = {r["trial"]: r.get("configuration") for r in rows}
+    for trial, a in loaded.items():
         if "t" not in a or not len(a["t"]):
             continue
-        a1.plot(a["t"], a["tilt"], lw=0.8)
-        a2.plot(a["t"], a["z"], lw=0.8)
+        label = f"trial {trial}" + (f" ({confs[trial]})" if confs.get(trial) else "")
+        a1.plot(a["t"], a["tilt"], lw=0.8, label=label)
+        a2.plot(a["t"], a["z"], lw=0.8, label=label)
         if first:
             for ph in colours:
                 sel = a["t"][a["phase"] == ph]
@@ -239,16 +241,23 @@ def _tilt_plot(plt, rows, loaded, out_dir):
     a1.set_ylabel("tray tilt (deg)")
     a2.set_ylabel("tray height (m)")
     a2.set_xlabel("trial time (simulated s)")
-    if a1.get_legend_handles_labels()[0]:
-        a1.legend(loc="upper right", fontsize=7)
+    handles, labels = a1.get_legend_handles_labels()
+    if handles:  # the trials, then the phases
+        order = sorted(range(len(labels)), key=lambda i: not labels[i].startswith("trial "))
+        a1.legend([handles[i] for i in order], [labels[i] for i in order], loc="upper left",
+                  bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     return save_figure(fig, out_dir / "tilt_height.png")
 
 
 def _failures_plot(plt, rows, out_dir):
+    """Failed trials by BT node; none (and a stale file removed) when every trial passed."""
     c = Counter(r.get("failure_stage") or r["status"] for r in rows if r["status"] != "pass")
+    if not c:
+        (out_dir / "failures_by_node.png").unlink(missing_ok=True)
+        return None
     fig, ax = plt.subplots(figsize=(6, 3))
-    names = list(c) or ["(none)"]
-    ax.barh(names, [c[n] for n in names] if c else [0])
+    names = list(c)
+    ax.barh(names, [c[n] for n in names])
     ax.set_xlabel("failed trials")
     ax.set_title("failures by behaviour-tree node")
     return save_figure(fig, out_dir / "failures_by_node.png")

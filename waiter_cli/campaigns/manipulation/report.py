@@ -154,9 +154,20 @@ def manipulation_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> 
         a1.legend(fontsize=7)
         a1.set_title("Tray tilt and height over the pick and place")
         paths.append(save_figure(fig, out_dir / "tilt.png"))
+    stages = sorted({r.get("failure_stage") or r["status"] for r in rows if r["status"] != "pass"})
+    if stages:  # no failure, no plot (the report says so); a stale one is removed
+        paths.append(_failures_plot(plt, rows, stages, out_dir))
+    else:
+        (out_dir / "failures.png").unlink(missing_ok=True)
+    if is_workspace(rows):
+        paths.append(workspace_plot(rows, out_dir))
+    return paths
+
+
+def _failures_plot(plt, rows: list[dict], stages: list[str], out_dir: Path) -> Path:
+    """The failed trials per configuration, stacked by stage."""
     fig, ax = plt.subplots(figsize=(8, 4))
     confs = list(_by_config(rows))
-    stages = sorted({r.get("failure_stage") or r["status"] for r in rows if r["status"] != "pass"})
     x = np.arange(len(confs))
     bottom = np.zeros(len(confs))
     for s in stages:
@@ -167,9 +178,5 @@ def manipulation_plots(rows: list[dict], out_dir: Path, artifacts_dir: Path) -> 
     ax.set_xticks(x, confs)
     ax.set_ylabel("failed trials")
     ax.set_title("Failures by stage")
-    if stages:
-        ax.legend()
-    paths.append(save_figure(fig, out_dir / "failures.png"))
-    if is_workspace(rows):
-        paths.append(workspace_plot(rows, out_dir))
-    return paths
+    ax.legend()
+    return save_figure(fig, out_dir / "failures.png")

@@ -180,12 +180,19 @@ def nav_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Pa
         if len(a["planned"]):
             ax.plot(*a["planned"][:, :2].T, color=col, lw=0.8, ls="--")
         if len(a["driven"]):
-            ax.plot(*a["driven"][:, :2].T, color=col, lw=1.2)
+            ax.plot(*a["driven"][:, :2].T, color=col, lw=1.2, label=f"trial {r['trial']}")
+            ax.plot(*a["driven"][0, :2], "o", color=col, mfc="none", ms=7)  # the start
         if r.get("configuration") is not None and len(a["driven"]) == 0:
             pass
     for r in rows:
         if r.get("goal_x") is not None:
             ax.plot(r["goal_x"], r["goal_y"], "r*", ms=7)
+    keys = [plt.Line2D([], [], color="k", ls="--", lw=0.8, label="planned"),
+            plt.Line2D([], [], color="k", lw=1.2, label="driven"),
+            plt.Line2D([], [], color="k", marker="o", mfc="none", ls="", label="start"),
+            plt.Line2D([], [], color="r", marker="*", ls="", label="goal")]
+    trials = ax.get_legend_handles_labels()[0][:10]
+    ax.legend(handles=keys + trials, loc="best", fontsize=7, framealpha=0.8)
     ax.set_title("map frame: map, planned (dashed) and driven (solid, ground truth) paths", fontsize=9)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
