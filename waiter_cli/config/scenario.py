@@ -214,6 +214,45 @@ class Physics(Strict):
     settle_s: float = Field(0.5, ge=0, description="simulated time to let the scene settle before a trial")
 
 
+class GuestPoint(Strict):
+    x: float
+    y: float
+
+
+class Guest(Strict):
+    """One person: where they start, the route they walk (looped) and how fast they like to walk."""
+
+    start: GuestPoint
+    route: list[GuestPoint] = Field(min_length=1, description="waypoints walked in order, then again from the first")
+    speed: float = Field(1.0, gt=0, le=2.0, description="preferred walking speed (m/s)")
+
+
+class Guests(Strict):
+    """People walking in the world (``sim/guests.py``): cylinders of ``radius`` and ``height``
+    moved kinematically by a social force model (Helbing & Molnar 1995), reacting to each
+    other, the robot and the furniture. ``people`` are given; ``count`` more are drawn per trial
+    (the ``guests`` random stream): a start and ``waypoints`` route points on the free floor,
+    straight legs clear of the furniture, at least ``clearance`` from the robot's start and
+    goal, and a preferred speed uniform in ``speed``."""
+
+    model: Literal["social_force"] = "social_force"
+    count: int = Field(0, ge=0, le=30, description="random guests added to `people`")
+    people: list[Guest] = Field(default_factory=list)
+    radius: float = Field(0.25, gt=0.05, le=0.6)
+    height: float = Field(1.7, gt=0.2, le=2.5)
+    speed: tuple[float, float] = Field((0.8, 1.3), description="random guests' preferred speed range (m/s)")
+    waypoints: int = Field(4, ge=1, le=20, description="route length of a random guest")
+    clearance: float = Field(1.5, ge=0, description="random starts and waypoints keep this far from the robot's "
+                             "start and goal (m)")
+
+    @model_validator(mode="after")
+    def _speeds(self):
+        lo, hi = self.speed
+        if not 0 < lo <= hi <= 2.0:
+            raise ValueError("speed: expected 0 < min <= max <= 2.0 m/s")
+        return self
+
+
 class Scenario(Strict):
     name: str
     description: str = ""
@@ -225,3 +264,11 @@ class Scenario(Strict):
     physics: Physics = Physics()
     extra_objects: list[WorldObject] = Field(default_factory=list, description=(
         "objects this scenario adds to its world (e.g. an obstacle that is not in the map)"))
+    guests: Guests | None = Field(None, description="people walking in the world (none by default)")
+
+    @model_serializer(mode="wrap")
+    def _no_guests_left_out(self, handler):
+        out = handler(self)
+        if self.guests is None and isinstance(out, dict):
+            out.pop("guests", None)  # scenarios without guests dump (and fingerprint) as before
+        return out
