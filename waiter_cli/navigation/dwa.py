@@ -76,6 +76,13 @@ class DWAParams:
     stopped_vel: float = 0.01  # |v| and |w| below these count as stopped
     footprint: np.ndarray = field(default_factory=lambda: PHOEBE_FOOTPRINT.copy())
     footprint_padding: float = 0.01  # ROS default: the outline is checked 1 cm further out
+    personal_space: float = 0.45  # people (compute's ``people``): clearance below which a rollout costs
+    people_hard_margin: float = 0.15  # ... below which (and closing in) it is illegal
+    people_bias: float = 30.0  # ... weight of the personal-space cost
+
+
+# circles covering PHOEBE_FOOTPRINT (x, y, r; base frame): the body and the two arm tips
+FOOTPRINT_CIRCLES = np.array([[0.0, 0.0, 0.355], [0.045, 0.33, 0.17], [0.045, -0.33, 0.17]])
 
 
 @dataclass
@@ -184,8 +191,11 @@ class DWAPlanner:
         return legal.reshape(poses.shape[:-1]), cost.reshape(poses.shape[:-1])
 
     # ---- main entry ---------------------------------------------------------------------
-    def compute(self, pose, velocity, global_path, costmap: Costmap, goal_yaw: float | None = None) -> Command:
-        """One control cycle. ``velocity = (v, w)`` is the robot's current velocity."""
+    def compute(self, pose, velocity, global_path, costmap: Costmap, goal_yaw: float | None = None,
+                people: np.ndarray | None = None) -> Command:
+        """One control cycle. ``velocity = (v, w)`` is the robot's current velocity; ``people``
+        ``(K, 5)`` (x, y, vx, vy, radius) are moving people, predicted at constant velocity
+        over each rollout (:meth:`people_terms`)."""
         p = self.p
         pose = np.asarray(pose, dtype=float)
         v0, w0 = float(velocity[0]), float(velocity[1])
@@ -200,7 +210,10 @@ class DWAPlanner:
             return self._at_goal(pose, v0, w0, costmap, goal_yaw)
         local = self._local_path(pose, path)
         dt = 1.0 / p.controller_frequency
-        vs = np.linspace(max(p.min_vel_x, v0 - p.acc_x * dt), min(p.max_vel_x, v0 + p.acc_x * dt), p.vx_samples)
+        vlo, vhi = max(p.min_vel_x, v0 - p.acc_x * dt), min(p.max_vel_x, v0 + p.acc_x * dt)
+        if people is not None and len(people):
+            vhi = max(vlo, min(vhi, self.people_speed_cap(pose, people)))
+        vs = np.linspace(vlo, vhi, p.vx_samples)
         wlo, whi = max(-p.max_rot, w0 - p.acc_theta * dt), min(p.max_rot, w0 + p.acc_theta * dt)
         ws = np.linspace(wlo, whi, p.vth_samples)
         if wlo <= 0.0 <= whi and not (ws == 0.0).any():
@@ -222,6 +235,10 @@ class DWAPlanner:
         centre = prep["costs"].take(self._flat(prep, traj[..., 0], traj[..., 1]))
         centre_ok = (centre < INSCRIBED).all(axis=1)  # cheap first cut
         partial = np.where(centre_ok, self._score(pose, traj, local), math.inf)
+        if people is not None and len(people):
+            cost, illegal = self.people_terms(pose, traj, times, people)
+            centre_ok &= ~illegal
+            partial = np.where(centre_ok, partial + cost, math.inf)
         order = np.argsort(partial, kind="stable")[: int(centre_ok.sum())]
         best, best_i = math.inf, -1
         b, size = 0, 8  # batches grow (8, 16, 32, 64...): the winner is usually among the first few
@@ -239,6 +256,58 @@ class DWAPlanner:
             return Command(0.0, 0.0, False, "blocked: no valid trajectory", blocked=True)
         return Command(float(V[best_i]), float(Wv[best_i]), True, "following path", score=best,
                        trajectory=traj[best_i])
+
+    def people_speed_cap(self, pose, people: np.ndarray) -> float:
+        """The forward speed allowed with people ahead (robot frame x > 0): ``max_vel_x`` at a
+        clearance of ``personal_space + 0.5`` m or more, falling linearly to a fifth of it at
+        ``people_hard_margin`` (a polite robot slows down when it comes close to someone)."""
+        p = self.p
+        P = np.asarray(people, dtype=float)
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        ahead = c * (P[:, 0] - pose[0]) + s * (P[:, 1] - pose[1]) > 0.0
+        if not ahead.any():
+            return p.max_vel_x
+        ox, oy, orad = FOOTPRINT_CIRCLES.T
+        cx, cy = pose[0] + c * ox - s * oy, pose[1] + s * ox + c * oy
+        d = np.hypot(cx[None] - P[ahead, 0, None], cy[None] - P[ahead, 1, None]) - orad[None]
+        clear = float((d.min(axis=1) - P[ahead, 4]).min())
+        far = p.personal_space + 0.5
+        f = np.clip((clear - p.people_hard_margin) / max(far - p.people_hard_margin, 1e-6), 0.0, 1.0)
+        return p.max_vel_x * (0.2 + 0.8 * f)
+
+    def people_terms(self, pose, traj: np.ndarray, times: np.ndarray, people: np.ndarray):
+        """Per rollout: the personal-space cost and whether it is illegal. Each person moves at
+        constant velocity; the clearance is from the person's circle to the footprint's covering
+        circles (``FOOTPRINT_CIRCLES``) at every ~0.2 s of the rollout. A rollout is illegal if it
+        comes closer than ``people_hard_margin`` to a person and closer than the robot is now
+        (moving away from someone already near stays allowed); else it costs
+        ``people_bias * max_t (personal_space - clearance)+ / personal_space / (1 + t)``."""
+        p = self.p
+        P = np.asarray(people, dtype=float)
+        reach = (p.max_vel_x + np.hypot(P[:, 2], P[:, 3])) * p.sim_time + p.personal_space + 1.0
+        P = P[np.hypot(P[:, 0] - pose[0], P[:, 1] - pose[1]) < reach]
+        S = traj.shape[0]
+        if len(P) == 0 or p.personal_space <= 0 and p.people_hard_margin <= 0:
+            return np.zeros(S), np.zeros(S, dtype=bool)
+        k = max(1, int(round(0.2 / (times[1] - times[0]))) if len(times) > 1 else 1)
+        idx = np.arange(k - 1, len(times), k)
+        t = np.concatenate([[0.0], times[idx]])
+        T = np.concatenate([np.broadcast_to(np.asarray(pose, np.float32)[None, None], (S, 1, 3)), traj[:, idx]], 1)
+        c, s = np.cos(T[..., 2])[..., None], np.sin(T[..., 2])[..., None]
+        ox, oy, orad = FOOTPRINT_CIRCLES.T
+        cx, cy = T[..., 0, None] + c * ox - s * oy, T[..., 1, None] + s * ox + c * oy  # (S, m, 3)
+        px = P[:, 0][None] + P[:, 2][None] * t[:, None]  # (m, K)
+        py = P[:, 1][None] + P[:, 3][None] * t[:, None]
+        d = np.hypot(cx[..., None] - px[None, :, None, :], cy[..., None] - py[None, :, None, :])
+        clear = (d - orad[None, None, :, None]).min(axis=2) - P[:, 4][None, None]  # (S, m, K)
+        now = clear[0, 0]  # (K,) the clearance at the current pose
+        illegal = (clear[:, 1:] < np.minimum(p.people_hard_margin, now - 0.02)[None, None]).any(axis=(1, 2))
+        if p.personal_space > 0:
+            intr = np.maximum(0.0, p.personal_space - clear[:, 1:].min(axis=2)) / p.personal_space
+            cost = p.people_bias * (intr / (1.0 + t[None, 1:])).max(axis=1)
+        else:
+            cost = np.zeros(S)
+        return cost, illegal
 
     def _local_path(self, pose, path: np.ndarray) -> np.ndarray:
         """The path densified to 2.5 cm, from the point nearest the robot up to where it

@@ -142,6 +142,13 @@ class Navigator(SensingMixin, RecoveryMixin):
         self._new_scan = False  # a scan not yet put into the LiDAR layer
         self._local_cache = None  # (window corner, obstacle slice, Costmap)
         self._goal_xy = None
+        self.tracker = None  # moving people from the LiDAR (PeopleParams.tracking)
+        mode = params.people.tracking
+        if mode == "on" or (mode == "auto" and getattr(sim.scenario, "guests", None) is not None):
+            from .people import PeopleTracker
+
+            self.tracker = PeopleTracker(self.static.distance, self.static.origin, grid.resolution, params.people)
+        self.waits = 0
 
     def log(self, what: str) -> None:
         self.events.append((round(self.t, 2), what))
@@ -306,7 +313,8 @@ class Navigator(SensingMixin, RecoveryMixin):
                     path = r.path
                     self.dwa.reset()
             t0 = time.perf_counter()
-            cmd = self.dwa.compute(est, (self.v, self.w), path, cm, float(goal[2]))
+            people = self.tracker.people(self.t) if self.tracker is not None else None
+            cmd = self.dwa.compute(est, (self.v, self.w), path, cm, float(goal[2]), people=people)
             self.timings["dwa_s"] += time.perf_counter() - t0
             if cmd.goal_reached:
                 self.stop()
@@ -320,8 +328,14 @@ class Navigator(SensingMixin, RecoveryMixin):
                 self.log(f"final check: yaw off by {err:.4f} rad, aligning again")
                 continue
             if cmd.blocked:
+                if blocked_since is None and self._people_near(people, est):
+                    self.waits += 1
+                    self.log(f"blocked ({cmd.reason}) with a person near: waiting")
                 blocked_since = self.t if blocked_since is None else blocked_since
-                if self.t - blocked_since >= p.blocked_patience_s:
+                patience = p.blocked_patience_s
+                if self._people_near(people, est):  # a person in the way walks on: wait, do not push
+                    patience = max(patience, p.people.wait_s)
+                if self.t - blocked_since >= patience:
                     if recoveries >= p.max_recoveries:
                         self.stop()
                         self.log(f"blocked ({cmd.reason}) after {recoveries} recoveries: giving up")
@@ -358,6 +372,11 @@ class Navigator(SensingMixin, RecoveryMixin):
             self._update_costmaps(cycle, est)
             self.est_log.append(est)
 
+    def _people_near(self, people, est) -> bool:
+        if people is None or not len(people):
+            return False
+        return bool((np.hypot(people[:, 0] - est[0], people[:, 1] - est[1]) < self.p.people.wait_radius_m).any())
+
     def _path_blocked(self, path, cm: Costmap, est) -> bool:
         if len(path) < 2:
             return False
@@ -373,7 +392,8 @@ class Navigator(SensingMixin, RecoveryMixin):
         return NavResult(reached, stage, reason, self.t, self.last_pose.copy(), planned.path, planned.length_m,
                          np.array(self.truth).reshape(-1, 3), np.array(self.est_log).reshape(-1, 3),
                          self.collisions, list(self.collided_with), replans, recoveries, self.max_speed,
-                         dict(self.timings), self.backed_up_m, list(self.events))
+                         dict(self.timings), self.backed_up_m, list(self.events), self.waits,
+                         len(self.tracker.dynamic_ids) if self.tracker is not None else 0)
 
 
 def driven_length(truth: np.ndarray) -> float:

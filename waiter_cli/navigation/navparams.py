@@ -6,11 +6,42 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pydantic import Field
+from typing import Literal
+
+from pydantic import Field, model_serializer
 
 from waiter_cli.config.base import Strict
 
 from .dwa import DWAParams
+
+
+class PeopleParams(Strict):
+    """Moving people: the LiDAR people tracker (:mod:`.people`), the local planner's
+    prediction of them (:mod:`.dwa`) and waiting for them. ``tracking``: ``auto`` tracks people
+    where the scenario says guests walk (``guests:``), ``on`` / ``off`` always / never (off:
+    people are obstacles in the costmaps like anything else, the negative control)."""
+
+    tracking: Literal["auto", "on", "off"] = "auto"
+    person_radius: float = Field(0.25, gt=0, description="the radius a tracked person is assumed to have (m)")
+    static_gap_m: float = Field(0.2, gt=0, description="hits this far from the static map are unexplained")
+    cluster_gap_m: float = Field(0.25, gt=0)
+    min_points: int = Field(3, ge=1)
+    max_width_m: float = Field(1.0, gt=0)
+    max_range_m: float = Field(8.0, gt=0)
+    gate_m: float = Field(0.7, gt=0, description="association gate around a track's prediction (m)")
+    alpha: float = Field(0.6, gt=0, le=1)
+    beta: float = Field(0.3, gt=0, le=2)
+    max_speed: float = Field(2.5, gt=0)
+    lost_s: float = Field(1.0, gt=0, description="a track not seen this long is dropped")
+    min_hits: int = Field(3, ge=1)
+    min_speed: float = Field(0.3, ge=0, description="a track faster than this ... (m/s)")
+    min_travel_m: float = Field(0.4, ge=0, description="... that travelled this far is a moving person")
+    clear_radius: float = Field(0.45, gt=0, description="obstacle cells within this of a moving person are cleared")
+    personal_space_m: float = Field(0.45, ge=0, description="DWA: clearance to a person it costs to go below")
+    hard_margin_m: float = Field(0.15, ge=0, description="DWA: rollouts predicted closer than this are illegal")
+    bias: float = Field(30.0, ge=0, description="DWA: weight of the personal-space cost")
+    wait_radius_m: float = Field(2.0, gt=0, description="blocked with a person this near: wait")
+    wait_s: float = Field(8.0, ge=0, description="... up to this long before the recovery")
 
 
 class NavParams(Strict):
@@ -69,6 +100,14 @@ class NavParams(Strict):
     start_sigma_xy: float = Field(0.15, ge=0, description="initial pose uncertainty of the filter (m)")
     start_sigma_yaw: float = Field(0.1, ge=0, description="... (rad)")
     settle_s: float = Field(0.5, ge=0, description="time to come to rest when stopping")
+    people: PeopleParams = PeopleParams()
+
+    @model_serializer(mode="wrap")
+    def _default_people_left_out(self, handler):
+        out = handler(self)
+        if self.people == PeopleParams() and isinstance(out, dict):
+            out.pop("people", None)  # campaigns that do not set it dump (and fingerprint) as before
+        return out
 
     def dwa(self) -> DWAParams:
         return DWAParams(max_vel_x=self.max_vel_x, max_rot=self.max_rot, acc_x=self.acc_x,
@@ -76,7 +115,9 @@ class NavParams(Strict):
                          xy_goal_tolerance=self.xy_goal_tolerance, yaw_goal_tolerance=self.yaw_goal_tolerance,
                          controller_frequency=self.controller_hz, final_min_rot=self.final_min_rot,
                          vx_samples=self.vx_samples, vth_samples=self.vth_samples,
-                         min_trans_vel=self.min_trans_vel, min_rot=self.min_rot)
+                         min_trans_vel=self.min_trans_vel, min_rot=self.min_rot,
+                         personal_space=self.people.personal_space_m, people_hard_margin=self.people.hard_margin_m,
+                         people_bias=self.people.bias)
 
 
 @dataclass
@@ -98,3 +139,5 @@ class NavResult:
     timings: dict[str, float] = field(default_factory=dict)
     backed_up_m: float = 0.0  # total distance reversed by back-up recoveries
     events: list[tuple[float, str]] = field(default_factory=list)  # (sim time, what happened)
+    waits: int = 0  # times the robot stopped to wait for people (blocked with a person near)
+    people_tracks: int = 0  # tracks found to be moving people

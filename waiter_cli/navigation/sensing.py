@@ -80,6 +80,12 @@ class SensingMixin:
             pts = pts[~points_in_polygon(pts[:, :2], self.self_filter)]  # self filter (robot model)
             c, s = math.cos(est[2]), math.sin(est[2])
             wx, wy = est[0] + c * pts[:, 0] - s * pts[:, 1], est[1] + s * pts[:, 0] + c * pts[:, 1]
+            if self.tracker is not None:  # points on moving people are not marked
+                people = self.tracker.people(self.t)
+                if len(people):
+                    d = np.hypot(wx[:, None] - people[None, :, 0], wy[:, None] - people[None, :, 1])
+                    far = (d > self.p.people.clear_radius).all(axis=1)
+                    wx, wy = wx[far], wy[far]
             rc = self.static.world_to_cell(np.stack([wx, wy], -1))
             ok = self.static._inb(rc)
             self.cam_layer[rc[ok, 0], rc[ok, 1]] = True
@@ -101,7 +107,24 @@ class SensingMixin:
         cells = ray_cells(lay.shape, (*lay.origin, 0.0), lay.resolution, sensor, a[valid], lengths, lay.resolution)
         flat[cells] = False
         mark = hit & (r <= p.obstacle_range)
+        if self.tracker is not None:  # moving people are predicted by the local planner, not marked
+            t0 = time.perf_counter()
+            mark &= ~self.tracker.update(self.t, sensor, r, a, self.range_max)
+            self.timings["people_s"] = self.timings.get("people_s", 0.0) + time.perf_counter() - t0
         lay.mark_points(beam_endpoints(sensor, r[mark], a[mark]))
+        if self.tracker is not None:
+            self._clear_people(self.tracker.clear_points())
+
+    def _clear_people(self, points) -> None:
+        """Clear the obstacle layers (LiDAR and camera) around moving people's positions."""
+        if not len(points):
+            return
+        from .people import disc_cells
+
+        lay = self.lidar_layer
+        rr, cc = disc_cells(points, self.p.people.clear_radius, lay.origin, lay.resolution, lay.shape)
+        lay.obstacles[rr, cc] = False
+        self.cam_layer[rr, cc] = False
 
     def obstacles(self) -> np.ndarray:
         return self.lidar_layer.obstacles | self.cam_layer
