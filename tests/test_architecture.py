@@ -63,8 +63,9 @@ def test_config_is_a_leaf_that_imports_no_other_waiter_layer():
 # ---------------------------------------------------------------- every kind and profile
 NAV_CONFIGURATION = {"name": "Goal between tables", "scenario": "nav_between_tables",
                      "goal": {"x": 2.0, "y": 3.0, "yaw": 0.0}}
-SCENARIO_OF = {"navigation": "nav_cafe", "navigation_scenarios": "nav_cafe"}
-PARAMS_OF = {"navigation_scenarios": {"configurations": [NAV_CONFIGURATION]}}
+SCENARIO_OF = {"navigation": "nav_cafe", "navigation_scenarios": "nav_cafe", "navigation_guests": "nav_cafe"}
+PARAMS_OF = {"navigation_scenarios": {"configurations": [NAV_CONFIGURATION]},
+             "navigation_guests": {"configurations": [NAV_CONFIGURATION]}}
 
 
 def _campaign_file(tmp_path: Path, kind: str, profile: str) -> Path:

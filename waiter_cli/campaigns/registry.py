@@ -11,6 +11,7 @@ KINDS: dict[str, str] = {  # kind name -> the module holding its KIND (one line 
     "manipulation": "waiter_cli.campaigns.manipulation.kind",
     "navigation": "waiter_cli.campaigns.navigation.kind",
     "navigation_scenarios": "waiter_cli.campaigns.navigation.scenarios",
+    "navigation_guests": "waiter_cli.campaigns.navigation.guests",
     "perception": "waiter_cli.campaigns.perception.kind",
     "selftest": "waiter_cli.campaigns.selftest.kind",
 }

@@ -72,11 +72,18 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams,
     t0 = time.perf_counter()
     with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, world, ctx.rng("placement"))
+        crowd = None
+        if scen.guests is not None:  # people walking (their own random stream: the others do not shift)
+            from waiter_cli.campaigns.navigation.crowd import add_guests
+
+            crowd = add_guests(sim, scen.guests, ctx.rng("guests"), frame.to_world((goal.x, goal.y, goal.yaw)))
         rngs = {k: ctx.rng(k) for k in ("lidar", "camera", "odometry", "pf")}
         nav = Navigator(sim, nav_map.grid, settings, rngs, start_guess, surface=nav_map.surface)
         res = nav.go_to((goal.x, goal.y, goal.yaw))
         truth = sim.robot.base_pose()  # ground truth (world), for scoring only
         start = sim.robot_start
+        if crowd is not None:
+            crowd.detach()
     wall = time.perf_counter() - t0
     ax, ay, ayaw = frame.to_map(truth)  # the true pose in the map frame
     gw = frame.to_world((goal.x, goal.y, goal.yaw))
@@ -108,6 +115,12 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams,
     if artifacts:  # both in the map frame (the driven path is the truth through MapFrame.frame)
         arts = {"planned": np.asarray(res.planned_path, dtype=np.float32),
                 "driven": frame.poses_to_map(res.driven).astype(np.float32)}
+    if crowd is not None:
+        from waiter_cli.campaigns.navigation.crowd import guest_metrics, guest_tracks
+
+        m.update(guest_metrics(crowd, res, gw))
+        if artifacts:
+            arts.update(guest_tracks(crowd, frame))
     return m, res, arts
 
 
