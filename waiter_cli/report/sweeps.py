@@ -225,9 +225,12 @@ def sweep_blocks(sweep: SweepFolder) -> list[Block]:
     if not sweep.variants:
         return doc
     doc.append(comparison_table(sweep, metrics))
-    doc.append(Image(f"{rel}/{pass_rate_plot(sweep, plots / PASS_PNG).name}", f"{sweep.name} pass rate"))
+    doc.append(Image(f"{rel}/{pass_rate_plot(sweep, plots / PASS_PNG).name}", f"{sweep.name} pass rate",
+                     f"The pass rate of each variant of sweep {sweep.name}, with its Wilson 95 % interval."))
     if metrics:
-        doc.append(Image(f"{rel}/{metrics_plot(sweep, metrics, plots / METRICS_PNG).name}", f"{sweep.name} metrics"))
+        doc.append(Image(f"{rel}/{metrics_plot(sweep, metrics, plots / METRICS_PNG).name}", f"{sweep.name} metrics",
+                         f"The key metrics of each variant of sweep {sweep.name} as box plots (median, quartiles, "
+                         f"whiskers at 1.5 IQR)."))
     return doc
 
 

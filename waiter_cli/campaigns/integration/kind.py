@@ -90,6 +90,7 @@ class Integration(CampaignKind):
 
 
 def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
+    from waiter_cli.campaigns.failure_kinds import integration_kind, observe
     from waiter_cli.campaigns.navigation.maps import load_nav_map
     from waiter_cli.integration.drive_leaves import end_carry
     from waiter_cli.integration.leaves import Trial
@@ -115,12 +116,17 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
             root = build(trial, conf.go_to_tray_table, (st.x, st.y, st.yaw))
             res = run_tree(root)
             end_carry(trial)
+            obs = observe(sim, scen.tray.table)  # for failure_kind only
         finally:
             if trial.carry is not None:
                 trial.carry.__exit__(None, None, None)
             scene.close()
     wall = time.perf_counter() - t0
-    return _result(ctx, p, conf, scen, trial, res, wall)
+    out = _result(ctx, p, conf, scen, trial, res, wall)
+    stages = [str(s) for s in trial.log.monitor.stage]
+    out.metrics["failure_kind"] = "" if out.status == "pass" else \
+        integration_kind(out.failure_stage, out.metrics.get("skill_stage", ""), out.metrics, trial.log.metrics, obs, stages)
+    return out
 
 
 def _result(ctx, p, conf, scen, trial, res, wall) -> TrialResult:

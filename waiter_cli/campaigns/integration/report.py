@@ -102,7 +102,12 @@ def trials_table(rows: list[dict]) -> Table:
 
 
 def integration_tables(rows: list[dict], resolved: dict) -> list[Block]:
-    blocks: list[Block] = [table9(rows, resolved), metrics_table(rows)]
+    from waiter_cli.campaigns.failure_kinds import kinds_table
+
+    thesis = thesis_configurations()
+    [task] = thesis  # the thesis ran one configuration: each of ours is compared with it
+    blocks: list[Block] = [table9(rows, resolved), Paragraph("Failure kinds, the thesis's and waiter's:"),
+                           kinds_table(rows, thesis, lambda conf: task), metrics_table(rows)]
     trees = final_trees(rows, resolved)
     if trees:
         blocks.append(Heading("Final behaviour tree of the first trial of each failure class", 3))

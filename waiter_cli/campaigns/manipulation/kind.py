@@ -70,6 +70,7 @@ class Manipulation(CampaignKind):
             scen, world, sampled = sample_setup(p.workspace, scen, world, index, ctx.rng("workspace"))
         t0 = time.perf_counter()
         out = self._trial(ctx, p, conf, scen, world)
+        _failure_kind(out)
         out.metrics["ompl_seeded"] = int(seeded)
         out.metrics["trial_wall_s"] = round(time.perf_counter() - t0, 3)
         out.metrics = {"configuration": conf.name, **sampled, **out.metrics}
@@ -79,6 +80,7 @@ class Manipulation(CampaignKind):
         from waiter_cli.manipulation.skills import ArmLog, align, pick, place
         from waiter_cli.perception.params import PerceptionParams
         from waiter_cli.perception.skill import perceive
+        from waiter_cli.campaigns.failure_kinds import observe
         from waiter_cli.sim.client import open_client
         from waiter_cli.sim.planning_scene import PlanningScene
         from waiter_cli.sim.world import build_world
@@ -130,6 +132,7 @@ class Manipulation(CampaignKind):
                     res = place(sim, scene, res)
             finally:
                 scene.close()
+            m["_obs"] = observe(sim, scen.tray.table if scen.tray else None)  # for failure_kind only
         m.update({k: (round(v, 5) if isinstance(v, float) else v) for k, v in log.metrics.items()})
         m["plan_s"] = round(m.get("plan_s", 0.0), 4)
         m["plan_length_rad"] = round(m.get("plan_length_rad", 0.0), 4)
@@ -166,6 +169,17 @@ class Manipulation(CampaignKind):
         from waiter_cli.campaigns.manipulation.report import manipulation_summary
 
         return manipulation_summary(rows)
+
+
+def _failure_kind(out: TrialResult) -> None:
+    """The row's ``failure_kind`` (empty when it passed) from what the simulation observed
+    (``campaigns.failure_kinds``); the observation itself is not a column."""
+    from waiter_cli.campaigns.failure_kinds import manipulation_kind
+
+    obs = out.metrics.pop("_obs", {})
+    stages = out.artifacts.get("stage", ())
+    kind = manipulation_kind(out.failure_stage, out.metrics, obs, [str(s) for s in stages]) if out.status == "fail" else ""
+    out.metrics["failure_kind"] = kind
 
 
 def _relook(ctx, sim, scen, pipe, p, aim=None):

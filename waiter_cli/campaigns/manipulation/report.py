@@ -91,9 +91,12 @@ def manipulation_tables(rows: list[dict], resolved: dict) -> list[Block]:
     trials = [[r["trial"], r.get("configuration", ""), r["status"], r.get("failure_stage", ""),
                r.get("failure_reason", ""), _num(r, "max_tilt_deg"), 1000 * _num(r, "lift_height_m"),
                _num(r, "plan_s"), _num(r, "plan_length_rad")] for r in rows]
+    from waiter_cli.campaigns.failure_kinds import kinds_table
+
     return [Heading("Table 6 (simulated)", 2), table6(rows, resolved),
             Table(["configuration", "tests", "pass", "fail", "count", "failure stage/reason"], thesis,
                   "Thesis Table 6:"),
+            Heading("Failure kinds: the thesis's and waiter's", 2), kinds_table(rows, _thesis()),
             Heading("Statistics per configuration", 2),
             Table(["configuration", "max tilt (pass) deg: median / max", "lift height mm (median)", "plan s (median)",
                    "path length rad (median)", "trial wall s (median / max)"], stats,
