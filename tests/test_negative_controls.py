@@ -119,6 +119,9 @@ def test_b_zero_finger_friction_drops_the_tray(tmp_path, monkeypatch):
     assert row["status"] == "fail", row
     assert row["failure_stage"] in ("dropped", "lift", "grasp", "unequal_arms"), (row["failure_stage"],
                                                                                  row["failure_reason"])
+    # the kind from what was observed: a tray that rose less than the lift is dropped (issue 23)
+    assert row["failure_kind"] == {"dropped": "tray_dropped", "unequal_arms": "unequal_arms"}.get(
+        row["failure_stage"], row["failure_kind"]), row
 
 
 def test_d_handles_perceived_2cm_off_fail_by_contact(tmp_path, monkeypatch):
@@ -138,3 +141,5 @@ def test_d_handles_perceived_2cm_off_fail_by_contact(tmp_path, monkeypatch):
     row, _ = _row(tmp_path, _manipulation())
     assert row["status"] == "fail", row
     assert row["failure_stage"] in ("handle_collision", "grasp"), (row["failure_stage"], row["failure_reason"])
+    # the kind from the contact force measured during the approach (issue 23)
+    assert row["failure_kind"] == "handle_collision" or float(row["approach_max_force_n"]) <= 1.0, row
