@@ -4,12 +4,17 @@
 
 Runs the same trials in this process with the recording on and off, alternating
 (``--repeat`` times each), and measures the CPU time of the process around the kind's
-``run_trial`` (``time.process_time``). Prints each run, the median on/off difference as a
-share of the trial's CPU time, and the recorder's own CPU time (its callbacks timed from
-inside, a figure that the run-to-run noise of a whole trial does not blur), the samples,
-the recording's size (compressed, as saved) and whether the non-timing columns of the rows
-are the same on and off (the first run of each trial is a warm-up and not counted). Target:
-<= 3 % of a trial's CPU time.
+``run_trial`` (``time.process_time``; the first run of each trial is a warm-up, not counted).
+Prints each run and:
+
+* the median on - off difference as a share of the trial's CPU time (noisy on a busy machine);
+* the CPU time of the recorder's samples inside the trial, timed from inside;
+* the recorder alone: attached to the campaign's world and called as many times as the trial
+  stepped (no physics), CPU-timed once around the loop, the most precise figure;
+* the samples, the recording's size (compressed, as saved) and whether the rows' non-timing
+  columns are the same on and off.
+
+Target: <= 3 % of a trial's CPU time.
 
 Kinds that seed OMPL once per process (manipulation) give rows that differ from run to run
 in one process, so the row check is meaningful for perception and integration here.
@@ -32,19 +37,38 @@ from waiter_cli.sim import recorder as rec_mod
 
 
 class TimedRecorder(rec_mod.Recorder):
-    """A Recorder that adds up the CPU time of its own callbacks."""
+    """A Recorder that adds up the CPU time of its samples and its attachment (process_time:
+    ~2 us a call, so only around the samples, not around every step's counter increment;
+    that part is in the isolated figure)."""
 
     cpu = 0.0
 
-    def on_step(self) -> None:
+    def _sample(self, t: float) -> None:
         t0 = time.process_time()
-        super().on_step()
+        super()._sample(t)
         TimedRecorder.cpu += time.process_time() - t0
 
     def attach(self, sim) -> None:
         t0 = time.process_time()
         super().attach(sim)
         TimedRecorder.cpu += time.process_time() - t0
+
+
+def isolated(resolved, steps: int) -> tuple[float, int]:
+    """CPU seconds of a recorder attached to the campaign's world and called ``steps`` times
+    (as after as many physics steps, none taken here), timed once around the loop; samples."""
+    from waiter_cli.sim.client import open_client
+    from waiter_cli.sim.world import build_world
+
+    scen = resolved.scenario
+    with quiet_fds(), open_client(timestep=scen.physics.timestep) as client:
+        sim = build_world(client, scen, resolved.world, np.random.default_rng(0), settle=False)
+        rec = rec_mod.Recorder()
+        t0 = time.process_time()
+        rec.attach(sim)
+        for _ in range(steps):
+            rec.on_step()
+        return time.process_time() - t0, len(rec.t)
 
 
 def run(resolved, trial: int, on: bool):
@@ -65,7 +89,7 @@ def run(resolved, trial: int, on: bool):
     buf = io.BytesIO()
     if arrays:
         np.savez_compressed(buf, **arrays)
-    return cpu, TimedRecorder.cpu, len(rec.t), buf.tell(), make_row(trial, resolved.campaign.seed, result, 0.0)
+    return cpu, TimedRecorder.cpu, rec.steps, len(rec.t), buf.tell(), make_row(trial, resolved.campaign.seed, result, 0.0)
 
 
 def main() -> None:
@@ -75,24 +99,31 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=2)
     a = ap.parse_args()
     resolved = load_campaign(a.campaign, trials=a.trials)
-    shares, own_shares, same = [], [], True
+    shares, own_shares, iso_shares, same = [], [], [], True
     for trial in range(a.trials):
         run(resolved, trial, False)  # warm-up: imports, caches
         on, off, rows = [], [], {}
         for r in range(a.repeat):
             for flag in (True, False):
-                cpu, own, n, size, row = run(resolved, trial, flag)
+                cpu, own, steps, n, size, row = run(resolved, trial, flag)
                 (on if flag else off).append(cpu)
                 rows.setdefault(flag, row)
                 print(f"trial {trial} run {r} recording {'on ' if flag else 'off'}: {cpu:7.2f} s CPU"
-                      + (f", recorder {own * 1000:.1f} ms, {n} samples, {size / 1024:.0f} KiB" if flag else ""))
+                      + (f", recorder {own * 1000:.1f} ms, {steps} steps, {n} samples, {size / 1024:.0f} KiB"
+                         if flag else ""))
                 if flag:
                     own_shares.append(own / cpu)
+                    on_steps = steps
+        alone, n_alone = isolated(resolved, on_steps)
+        iso_shares.append(alone / statistics.median(off))
+        print(f"trial {trial}: the recorder alone over {on_steps} steps ({n_alone} samples): {alone * 1000:.1f} ms CPU "
+              f"= {100 * iso_shares[-1]:.2f} % of the trial's")
         keys = [k for k in rows[True] if not k.endswith("_s")]
         same &= all(repr(rows[True][k]) == repr(rows[False][k]) for k in keys)
         shares.append((statistics.median(on) - statistics.median(off)) / statistics.median(off))
     print(f"{a.campaign}, {a.trials} trial(s) x {a.repeat}: median on - off = {100 * statistics.median(shares):+.2f} % "
-          f"of the trial's CPU time; the recorder's own callbacks {100 * max(own_shares):.2f} % (max); "
+          f"of the trial's CPU time; the recorder's samples in the trial {100 * max(own_shares):.2f} % (max), "
+          f"alone {100 * max(iso_shares):.2f} % (max); "
           f"rows {'identical' if same else 'DIFFER'} on and off (non-timing columns)")
 
 

@@ -55,7 +55,7 @@ class Recorder:
         self.rate_hz = float(rate_hz)
         self.sim = None
         self.steps = 0
-        self.next_k = 0          # the next sample is due at next_k / rate_hz seconds
+        self.next_step = 0       # the step count at which the next sample is due
         self.t: list[float] = []
         self.pos: list = []
         self.quat: list = []
@@ -78,9 +78,8 @@ class Recorder:
 
     def on_step(self) -> None:
         self.steps += 1
-        t = self.steps * self.dt
-        if t >= self.next_k / self.rate_hz - 1e-9:
-            self._sample(t)
+        if self.steps >= self.next_step:
+            self._sample(self.steps * self.dt)
 
     def _sample(self, t: float) -> None:
         c = self.sim.client
@@ -92,7 +91,8 @@ class Recorder:
         self.t.append(t)
         node, stage = self.sim.node, self.sim.stage
         self.stage.append(f"{node}: {stage}" if node and stage else node or stage)
-        self.next_k = int(np.floor(t * self.rate_hz + 1e-6)) + 1
+        k = int(np.floor(t * self.rate_hz + 1e-6)) + 1      # the next multiple of 1 / rate_hz ...
+        self.next_step = int(np.ceil(k / self.rate_hz / self.dt - 1e-6))   # ... and the step reaching it
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The recording as artifacts (``motion_*`` arrays); empty if nothing was recorded."""
