@@ -44,7 +44,10 @@ def overview_figure(campaigns: list[Campaign], out: Path) -> Path | None:
     if not rows:
         out.unlink(missing_ok=True)
         return None
-    from waiter_cli.report.figures import pyplot, save_figure
+    key = _key(rows)
+    if _drawn_key(out) == key:
+        return out  # the same rows drawn before: matplotlib is not even imported
+    from waiter_cli.report.figures import DPI, pyplot
     from waiter_cli.report.stats import wilson
 
     plt = pyplot()
@@ -73,4 +76,29 @@ def overview_figure(campaigns: list[Campaign], out: Path) -> Path | None:
     handles = [plt.Line2D([], [], color=colour, marker=marker, lw=1.6, label=name)
                for name, colour, marker, _ in series]  # all three, also when a profile did not run
     ax.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, fontsize=8, frameon=False)
-    return save_figure(fig, out)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI, metadata={KEY: key})  # figures.save_figure, with the rows' key kept in the PNG
+    plt.close(fig)
+    return out
+
+
+KEY = "waiter-overview-key"
+
+
+def _key(rows) -> str:
+    import hashlib
+
+    return hashlib.sha1(repr((rows, CAPTION, Path(__file__).stat().st_mtime_ns)).encode()).hexdigest()
+
+
+def _drawn_key(png: Path) -> str | None:
+    """The key an earlier figure was drawn with (a PNG text chunk), None if there is none."""
+    if not png.is_file():
+        return None
+    try:
+        from PIL import Image
+
+        with Image.open(png) as im:
+            return im.text.get(KEY)
+    except (OSError, ValueError):
+        return None
