@@ -86,7 +86,7 @@ def report(folder: Path, clips: bool = True) -> Path:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    console = Console(file=os.fdopen(os.dup(2), "w"), stderr=True)  # quiet_fds silences fd 2 itself
+    console = Console(file=os.fdopen(os.dup(2), "w", buffering=1), stderr=True)  # quiet_fds silences fd 2 itself
     with Progress(TextColumn("clips {task.fields[now]}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                   console=console, transient=True) as bar:
         task = bar.add_task("clips", total=len(pending), now="")
@@ -94,7 +94,12 @@ def report(folder: Path, clips: bool = True) -> Path:
 
         def render(path: Path, trial: int, out: Path) -> None:
             bar.update(task, now=f"{path.name} trial {trial}")
-            render_clip(path, trial, out)
+            try:
+                render_clip(path, trial, out)
+            except Exception as exc:  # one clip that cannot be replayed does not stop the report
+                first = (str(exc).strip().splitlines() or [""])[0]
+                console.print(f"warning: {path}: trial {trial}: no clip ({type(exc).__name__}: {first})",
+                              markup=False, highlight=False, soft_wrap=True)
             done[0] += 1
             bar.update(task, completed=done[0])
 

@@ -92,7 +92,8 @@ def clip_blocks(c: Campaign, render: Render | None = None, cap: int = CAP) -> li
         videos.append(Video(src, f"Trial {t}{f' ({conf})' if conf else ''}, {why}."))
     missing = len(picks) - len(videos)
     later = [Paragraph(f"{missing} recorded trial{'s have' if missing != 1 else ' has'} no clip yet "
-                       f"(`waiter report` without `--no-clips` renders them).")] if missing else []
+                       f"(`waiter report` renders the missing clips unless `--no-clips`; it warns of any it "
+                       f"cannot).")] if missing else []
     if not videos:
         return later
     return [Paragraph(f"Clips of recorded trials (replayed from `artifacts/`, the failed ones up to {cap}, "
