@@ -15,6 +15,9 @@ from typing import Callable
 FPS = 10.0
 MAX_SECONDS = 20.0
 HOLD_S = 1.5
+# the view per kind: the arms' work is seen circling the robot, driving from above the room
+VIEWS = {"perception": "orbit", "manipulation": "orbit"}
+DEFAULT_VIEW = "top"
 
 
 def clip_times(duration: float, fps: float = FPS, max_seconds: float = MAX_SECONDS):
@@ -25,10 +28,11 @@ def clip_times(duration: float, fps: float = FPS, max_seconds: float = MAX_SECON
     return np.linspace(0.0, duration, max(n, 1))
 
 
-def render_clip(folder: Path, trial: int, out: Path, view: str = "top", fps: float = FPS,
+def render_clip(folder: Path, trial: int, out: Path, view: str | None = None, fps: float = FPS,
                 max_seconds: float = MAX_SECONDS, progress: Callable[[int, int], None] | None = None) -> int:
     """Write trial ``trial`` of results folder ``folder`` as an H.264 MP4 ``out`` (through a
-    ``.part`` file); the frames written. ``progress(done, total)`` after each rendered frame."""
+    ``.part`` file) from ``view`` (None: the kind's, ``VIEWS``); the frames written.
+    ``progress(done, total)`` after each rendered frame."""
     import imageio.v2 as imageio
     import numpy as np
 
@@ -48,6 +52,7 @@ def render_clip(folder: Path, trial: int, out: Path, view: str = "top", fps: flo
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.stem + ".part" + out.suffix)
     try:
+        view = view or VIEWS.get(info.kind, DEFAULT_VIEW)
         cam, overlay = ViewCamera(view, pb), Overlay(info.trial, info.row, m.duration)
         writer = imageio.get_writer(tmp, format="FFMPEG", fps=fps, codec="libx264", pixelformat="yuv420p",
                                     macro_block_size=8, quality=6, ffmpeg_log_level="error")
