@@ -70,6 +70,8 @@ def manipulation_kind(stage: str, m: dict, obs: dict, stages_run=()) -> str:
         return "approach_planning" if stage != "cartesian_path" else "cartesian_path"
     if stage == "cartesian_path":
         return "cartesian_path"
+    if stage in ("ik", "planning") and "place" not in ran:
+        return "other"  # the lift's joint-space plan (the thesis's method) found no path
     if stage == "dropped":
         return "tray_dropped"
     if stage == "unequal_arms":

@@ -27,6 +27,7 @@ from pydantic import Field
 
 from waiter_cli.config.base import Strict
 from waiter_cli.manipulation.planner import PLANNERS
+from waiter_cli.manipulation.servo import ServoParams
 
 
 class PlannerParams(Strict):
@@ -180,8 +181,43 @@ class AlignParams(Strict):
     path_step_m: float = Field(0.02, gt=0, description="spacing of the base collision checks along the motion")
 
 
+class ThesisMethodParams(Strict):
+    """The thesis's own pick-and-place sequence (``method: thesis``, ``manipulation.thesis_method``),
+    every number from its published code (docs thesis_method.md, file and line at 4d88b50)."""
+
+    pregrasp_point: tuple[float, float, float] = Field((0.515, -0.2505, 0.713), description=(
+        "the fixed right pre-grasp (base frame): ManipulaitonServers.py / demo.py get_translations, ideal_x/y/z"))
+    grasp_euler: tuple[float, float, float] = Field((-1.57, 1.57, -1.57), description=(
+        "right ee orientation, tf quaternion_from_euler (sxyz): 'Gripper Vertical to x-axis' (the code's, both trays; "
+        "the commented alternative (-1.57, 0, -1.57) is swept in sweep_thesis_unknowns)"))
+    handles: Literal["perceived", "hardcoded"] = Field("perceived", description=(
+        "what sets the approach depth: the perceived right handle (demo.py, Table 6) or waiter.cpp's hard-coded "
+        "handles (lines 69-75, Table 9: the pick ignores perception)"))
+    hardcoded_right: tuple[float, float, float] = Field((0.515, -0.24, 0.69), description="waiter.cpp _rightHandle")
+    depth_range: tuple[float, float] = Field((0.0505, 0.0535), description=(
+        "perceived right handle x - 0.515 inside this is the approach depth (grasp_tray; commit 204fed8: no upper bound)"))
+    depth_fixed_right: float = Field(0.0525, description="else the right depth: demo.py 0.0525 (ManipulaitonServers 0.0535)")
+    depth_fixed_left: float = Field(0.054, description="else the left depth (both files)")
+    left_extra: tuple[float, float] = Field((0.002, 0.001), description=(
+        "the left approach's extra x (only with the perceived depth) and z (always): grasp_tray"))
+    retreat_m: float = Field(0.05, description="each arm backs off this in x: demo.py 0.05 (ManipulaitonServers 0.054)")
+    ik_attempts: int = Field(40, ge=1, description=(
+        "random-seeded IK tries of the goal sampler before giving up (kinematics.yaml attempts 40; its 0.5 s timeout "
+        "is wall-clock, counted here in tries so a seed gives the same row)"))
+    settle_s: float = Field(0.0, ge=0, description=(
+        "wait after each trajectory: none, the next starts once the controller reports the goal reached "
+        "(goal tolerance 0.2 rad, phoebe_sim controllers; the next plan starts from the measured joints)"))
+    pick_reports_success: bool = Field(False, description=(
+        "the integration tree's Pick answers success even where the pick failed (ManipulaitonServers.py; Table 9)"))
+
+
 class ManipulationParams(Strict):
     """What the dual-arm pick and place use (the campaign adds its configurations and perception)."""
+
+    method: Literal["waiter", "thesis"] = Field("waiter", description=(
+        "waiter: the grasp search and checked sequence (pick.py); thesis: the thesis's code step by step "
+        "(thesis_method.py)"))
+    thesis: ThesisMethodParams = ThesisMethodParams()
 
     align: bool = Field(True, description="search a stance from the perceived handles and drive there before the pick")
     grasps: GraspParams = GraspParams()
@@ -196,19 +232,28 @@ class ManipulationParams(Strict):
     motion: MotionParams = MotionParams()
     sequence: SequenceParams = SequenceParams()
     tolerances: Tolerances = Tolerances()
+    servo: ServoParams = Field(default_factory=ServoParams, description="the pre-grasp look (manipulation/servo.py)")
     record_every: int = Field(6, ge=1, description="physics steps between tilt samples")
 
 
 PROFILES: dict[str, dict[str, Any]] = {
     "default": {},
     "thesis": {
+        "method": "thesis",  # the thesis's sequence step by step (thesis_method.md)
         "align": False,
         "planning_scene": "table",
         "grasps": {"search": False, "min_joint_margin": 0.0, "ik_select": "first"},  # MoveIt checks the joint limits, no margin
         "mirror": "strict",
         "follow_tray_yaw": False,
-        "motion": {"eef_step": 0.01, "jump_threshold": 0.5, "saturate": False, "subdivide_jumps": False},
-        "sequence": {"place_m": 0.060, "place_until_contact": False},
+        # MoveIt: OMPL's default RRTConnect, set_planning_time(10), one attempt (thesis_method.md "Motion planning")
+        "planner": {"name": "RRTConnect", "time_limit": 10.0, "attempts": 1, "tray_padding_m": 0.0, "table_padding_m": 0.0},
+        # compute_cartesian_path(eef_step 0.01, jump_threshold 0.0): no jump check; execution by the
+        # time parameterisation at the joints' 1.0 rad/s (URDF limits), no Cartesian speed limit
+        "motion": {"eef_step": 0.01, "jump_threshold": 1e9, "saturate": False, "subdivide_jumps": False,
+                   "cartesian_qd_share": 1.0, "free_speed_scale": 1.0, "cartesian_speed": 10.0, "v_lin": 10.0},
+        # lift +0.075, place -0.060 (released ~15 mm above the table); grip ~3 N: each finger a PID
+        # position joint p 1000 (pid_gains.yaml), thesis_method.md "Controllers"
+        "sequence": {"place_m": 0.060, "place_until_contact": False, "gripper_force": 3.0},
         "tolerances": {"tilt_deg": 5.0},
     },
 }

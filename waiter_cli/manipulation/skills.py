@@ -166,7 +166,10 @@ def pick(sim, scene, params: ManipulationParams, rng: np.random.Generator, handl
     """Grasp the tray at the perceived handle points (base_footprint) and lift it: grasp
     targets, IK candidates (first the one continuing ``q_seed``, e.g. ``Aligned.q_seed``),
     plan to pre-grasp, approach, close, grasp check, lift, hold."""
-    run = PickPlace(sim, scene, params, rng, log)
+    cls = PickPlace
+    if params.method == "thesis":  # the thesis's sequence step by step (thesis_method.md)
+        from waiter_cli.manipulation.thesis_method import ThesisPickPlace as cls
+    run = cls(sim, scene, params, rng, log)
     try:
         held = run.pick(handles_right, handles_left, q_seed)
     except Abort as a:
