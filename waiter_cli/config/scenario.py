@@ -12,6 +12,7 @@ from typing import Literal
 from pydantic import Field, field_validator, model_serializer, model_validator
 
 from waiter_cli.config.base import Strict
+from waiter_cli.config.errors import ErrorBudget
 from waiter_cli.config.world import WorldObject
 
 
@@ -264,6 +265,8 @@ class Scenario(Strict):
     physics: Physics = Physics()
     extra_objects: list[WorldObject] = Field(default_factory=list, description=(
         "objects this scenario adds to its world (e.g. an obstacle that is not in the map)"))
+    errors: ErrorBudget = Field(default_factory=ErrorBudget, description=(
+        "calibration and actuation errors of the real robot (config/errors.py), applied when the profile says"))
     guests: Guests | None = Field(None, description="people walking in the world (none by default)")
 
     @model_serializer(mode="wrap")

@@ -28,6 +28,7 @@ from pydantic import Field
 from waiter_cli.config.base import Strict
 from waiter_cli.manipulation.planner import PLANNERS
 from waiter_cli.manipulation.servo import ServoParams
+from waiter_cli.manipulation.servo import ServoParams
 
 
 class PlannerParams(Strict):
@@ -232,6 +233,7 @@ class ManipulationParams(Strict):
     motion: MotionParams = MotionParams()
     sequence: SequenceParams = SequenceParams()
     tolerances: Tolerances = Tolerances()
+    servo: ServoParams = Field(default_factory=ServoParams, description="the pre-grasp look (manipulation/servo.py)")
     servo: ServoParams = Field(default_factory=ServoParams, description="the pre-grasp look (manipulation/servo.py)")
     record_every: int = Field(6, ge=1, description="physics steps between tilt samples")
 

@@ -240,5 +240,6 @@ def look_at(eye, target, up=(0.0, 0.0, 1.0)) -> np.ndarray:
 
 
 def camera_pose_world(sim_world) -> np.ndarray:
-    """Ground-truth 4x4 world pose of the robot's ``xtion_optical_frame`` link."""
-    return sim_world.robot_link_matrix("xtion_optical_frame")
+    """Ground-truth 4x4 world pose of the robot's camera (``xtion_optical_frame`` and, on a
+    robot with calibration errors, its true mount: ``SimWorld.camera_pose``)."""
+    return sim_world.camera_pose()

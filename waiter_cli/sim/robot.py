@@ -69,6 +69,7 @@ class Phoebe:
     _T_base_com: np.ndarray = field(default_factory=lambda: np.eye(4))  # base centre of mass in base_footprint
     _T_com_base: np.ndarray = field(default_factory=lambda: np.eye(4))
     frozen_arm_q: dict[str, np.ndarray] | None = None   # the arms' values when loaded frozen
+    calibration: object = None  # sim.calibration.Calibration: the true robot's errors (None: the URDF's)
     BRAKE_SPEED: ClassVar[float] = 0.05  # rad/s: below this a (0, 0) command brakes
     # PyBullet position motors settle with an offset ~ (joint accel. under load) dt^2 / kp;
     # kp = 1 keeps it below ~1 mrad for the light wrist/yaw joints (0.1 gives ~9 mrad)
@@ -172,6 +173,8 @@ class Phoebe:
         q7 = np.asarray(q7, dtype=float)
         if q7.shape != (7,):
             raise ValueError(f"expected 7 arm joint values, got shape {q7.shape}")
+        if self.calibration is not None:  # the encoder's q -> the true joint
+            q7 = q7 + self.calibration.arm_offset[side]
         if reset:
             self._reset(ARM_JOINTS[side], q7)
         self._position_targets(ARM_JOINTS[side], q7)
@@ -179,19 +182,23 @@ class Phoebe:
     def arm_positions(self, side: str) -> np.ndarray:
         if self.frozen_arm_q is not None:
             return self.frozen_arm_q[side].copy()
-        return self._positions(ARM_JOINTS[side])
+        q = self._positions(ARM_JOINTS[side])
+        return q if self.calibration is None else q - self.calibration.arm_offset[side]
 
     def set_gripper(self, side: str, opening_q: float, force: float = GRIPPER_FORCE,
                     reset: bool = False) -> None:
         """Finger1 -> q, finger2 -> -q (open -0.01, closed 0.0075); force in N."""
         f1, f2 = finger_joints(side)
+        if self.calibration is not None:
+            opening_q = opening_q + self.calibration.finger[side]
         if reset:
             self._reset((f1, f2), (opening_q, -opening_q))
         self._position_targets((f1, f2), (opening_q, -opening_q), force=force)
 
     def gripper_position(self, side: str) -> float:
         """Finger1 joint value (the gripper's q)."""
-        return float(self._positions(finger_joints(side)[:1])[0])
+        q = float(self._positions(finger_joints(side)[:1])[0])
+        return q if self.calibration is None else q - self.calibration.finger[side]
 
     def open_gripper(self, side: str, force: float = GRIPPER_FORCE) -> None:
         self.set_gripper(side, GRIPPER_OPEN, force)
@@ -201,12 +208,16 @@ class Phoebe:
 
     # -------------------------------------------------------------------- PTU
     def set_ptu(self, pan: float, tilt: float, reset: bool = False) -> None:
+        if self.calibration is not None:  # the commanded angles -> the true ones
+            pan, tilt = self.calibration.ptu_true(pan, tilt)
         if reset:
             self._reset(PTU_JOINTS, (pan, tilt))
         self._position_targets(PTU_JOINTS, (pan, tilt))
 
     def ptu_angles(self) -> tuple[float, float]:
         pan, tilt = self._positions(PTU_JOINTS)
+        if self.calibration is not None:  # what the encoders read
+            return self.calibration.ptu_encoder(pan, tilt)
         return float(pan), float(tilt)
 
     # ----------------------------------------------------------------- wheels
@@ -293,6 +304,8 @@ class Phoebe:
 
     def wheel_angles(self) -> tuple[float, float]:
         left, right = self._positions(WHEEL_JOINTS)
+        if self.calibration is not None:  # the true robot's wheels, through the nominal odometry
+            return self.calibration.wheel_encoder(left, right)
         return float(left), float(right)
 
     # ------------------------------------------------------------------ poses

@@ -141,6 +141,7 @@ class SimWorld:
     post_step: dict = field(default_factory=dict)
     stage: str = ""   # what the trial is doing now (a pick stage), for recordings
     node: str = ""    # the behaviour tree's running leaf (integration), for recordings
+    calibration: object = None  # sim.calibration.Calibration: the true robot's errors (None: the URDF's)
 
     # ---------------------------------------------------------------- stepping
     def step(self, n: int = 1) -> None:
@@ -193,10 +194,12 @@ class SimWorld:
 
     def camera_pose(self) -> np.ndarray:
         """Ground-truth 4x4 world pose of xtion_optical_frame (for rendering, not for pipelines)."""
-        return self.robot.link_pose("xtion_optical_frame")
+        T = self.robot.link_pose("xtion_optical_frame")
+        return T if self.calibration is None else self.calibration.camera_true(T)
 
     def lidar_pose(self) -> np.ndarray:
-        return self.robot.link_pose("hokuyo_link")
+        T = self.robot.link_pose("hokuyo_link")
+        return T if self.calibration is None else self.calibration.lidar_true(T)
 
     # ----------------------------------------------------- ground truth (scoring)
     def body_pose(self, body: int) -> np.ndarray:

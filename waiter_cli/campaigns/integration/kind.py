@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
+from waiter_cli.campaigns.errors import profiles as with_ideal
 from waiter_cli.campaigns.configurations import configuration_for
 from waiter_cli.campaigns.integration.params import DEFAULT_CONFIGURATIONS, PROFILES, IntegrationParams, make_params
 
@@ -39,7 +40,7 @@ from waiter_cli.campaigns.integration.params import DEFAULT_CONFIGURATIONS, PROF
 class Integration(CampaignKind):
     name = "integration"
     description = "perceive, pick, carry across the cafe, place, by a behaviour tree (thesis Table 9)"
-    profiles = tuple(PROFILES)
+    profiles = with_ideal(PROFILES)
     default_profile = "default"
     fresh_process = True  # OMPL's global RNG is seeded once per process
     params_model = IntegrationParams
@@ -47,7 +48,9 @@ class Integration(CampaignKind):
     key_metrics = ("sim_time_s", "carry_max_tilt_deg", "place_error_mm", "nav_time_s")
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):
-        return make_params(profile, overrides, load)
+        from waiter_cli.campaigns.errors import with_errors
+
+        return make_params(*with_errors(profile, overrides, off={"manipulation": {"servo": {"enabled": False}}}), load)
 
     def input_files(self, params, resolved) -> dict[str, Path]:
         from waiter_cli.campaigns.navigation.maps import map_files
@@ -98,6 +101,7 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
     from waiter_cli.integration.tree import build
     from waiter_cli.manipulation.skills import ArmLog
     from waiter_cli.perception.params import PerceptionParams
+    from waiter_cli.sim.calibration import apply_trial_errors
     from waiter_cli.sim.client import open_client
     from waiter_cli.sim.planning_scene import PlanningScene
     from waiter_cli.sim.world import build_world
@@ -108,9 +112,11 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
     t0 = time.perf_counter()
     with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, world, ctx.rng("placement"))
+        errs = apply_trial_errors(ctx, sim, p.errors)
         scene = PlanningScene(world, obstacles=(scen.tray.table,))
         trial = Trial(ctx, p, conf, sim, scene, nav_map.grid, pipe, log=ArmLog(), map_frame=nav_map.frame,
                       map_surface=nav_map.surface)
+        trial.metrics.update(errs)
         try:
             st = scen.robot.start  # where the robot believes it starts (no localisation before the first drive)
             root = build(trial, conf.go_to_tray_table, (st.x, st.y, st.yaw))

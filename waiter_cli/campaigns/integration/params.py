@@ -24,6 +24,7 @@ slip: 13 deg, 26 mm).
 from __future__ import annotations
 
 import copy
+import math
 from typing import Any
 
 from pydantic import Field
@@ -45,6 +46,12 @@ class TreeParams(Strict):
     align: bool = Field(True, description="AlignBase + re-look between DetectHandles and PickTray")
     detect_retries: int = Field(3, ge=1, description="RetryUntilSuccessful(N) around DetectHandles")
     perceive_surface: bool = Field(True, description="PlaceTray finds the table surface in the depth cloud")
+    fixed_goal: tuple[float, float, float] | None = Field(None, description=(
+        "GoToTable drives to this world pose (x, y, yaw) instead of a stance from the held tray, then "
+        "fixed_dock_m straight ahead open loop (the thesis: (-3.0, -7.43, -pi/2), then 1.0 m at 0.5 m/s; "
+        "thesis_method.md step 7)"))
+    fixed_dock_m: float = Field(1.0, gt=0, description="the open-loop drive after fixed_goal (m)")
+    fixed_dock_speed: float = Field(0.5, gt=0, description="its speed (m/s)")
 
 
 class MoveBackParams(Strict):
@@ -94,6 +101,7 @@ class IntegrationParams(Strict):
     place: PlaceParams = PlaceParams()
     map: str = Field("", description="map YAML (ROS map_server); default scenarios/maps/WORLD.yaml")
     artifacts: bool = True
+    errors: bool = Field(True, description="apply the scenario's calibration errors (the profile's: off in ideal, thesis)")
 
 
 DEFAULT_CONFIGURATIONS = [
@@ -118,6 +126,15 @@ PROFILES: dict[str, dict[str, Any]] = {
     },
 }
 
+# what the integration's thesis tree changes in the manipulation thesis profile (thesis_method.md):
+# ManipulaitonServers.py instead of demo.py, waiter.cpp's hard-coded handles (the pick ignores
+# perception), a Pick that answers success even where it failed; the fixed GoToTable goal
+MANIPULATION_OVERRIDES: dict[str, dict[str, Any]] = {
+    "thesis": {"manipulation": {"thesis": {"handles": "hardcoded", "depth_fixed_right": 0.0535, "retreat_m": 0.054,
+                                           "pick_reports_success": True}},
+               "tree": {"fixed_goal": (-3.0, -7.43, -math.pi / 2)}},
+}
+
 
 def make_params(profile: str, overrides: dict[str, Any], load) -> IntegrationParams:
     """The profile (its manipulation and perception profiles of the same name) with the
@@ -125,6 +142,7 @@ def make_params(profile: str, overrides: dict[str, Any], load) -> IntegrationPar
     given the perception pipeline for its tray (3 readings averaged, as the thesis's tree)."""
     base = deep_merge(copy.deepcopy(PROFILES[profile]), {"manipulation": manipulation_profile(profile),
                                                          "configurations": DEFAULT_CONFIGURATIONS})
+    base = deep_merge(base, copy.deepcopy(MANIPULATION_OVERRIDES.get(profile, {})))
     params = IntegrationParams.model_validate(with_overrides(base, overrides))
     check_worlds(params.configurations, load, "integration", params.place.table)
     pipelines = configuration_pipelines(params.configurations, profile, load,

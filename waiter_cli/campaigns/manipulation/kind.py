@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
+from waiter_cli.campaigns.errors import profiles as with_ideal
 from waiter_cli.campaigns.configurations import configuration_for
 from waiter_cli.campaigns.manipulation.params import (DEFAULT_CONFIGURATIONS, PROFILES, ManipulationCampaignParams,
                                                       make_params)
@@ -45,7 +46,7 @@ from waiter_cli.campaigns.manipulation.params import (DEFAULT_CONFIGURATIONS, PR
 class Manipulation(CampaignKind):
     name = "manipulation"
     description = "dual-arm tray pick and place, Tray1 and Tray2 (thesis Table 6)"
-    profiles = tuple(PROFILES)
+    profiles = with_ideal(PROFILES)
     default_profile = "default"
     fresh_process = True  # OMPL's global RNG is seeded once per process, before any OMPL object
     params_model = ManipulationCampaignParams
@@ -53,7 +54,9 @@ class Manipulation(CampaignKind):
     key_metrics = ("plan_s", "plan_length_rad", "max_tilt_deg", "left_handle_err_mm")
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):
-        return make_params(profile, overrides, load)
+        from waiter_cli.campaigns.errors import with_errors
+
+        return make_params(*with_errors(profile, overrides, off={"servo": {"enabled": False}}), load)
 
     # ------------------------------------------------------------------- trial
     def run_trial(self, ctx: TrialContext) -> TrialResult:
@@ -80,6 +83,7 @@ class Manipulation(CampaignKind):
         from waiter_cli.manipulation.skills import ArmLog, align, pick, place
         from waiter_cli.perception.params import PerceptionParams
         from waiter_cli.perception.skill import perceive
+        from waiter_cli.sim.calibration import apply_trial_errors
         from waiter_cli.campaigns.failure_kinds import observe
         from waiter_cli.sim.client import open_client
         from waiter_cli.sim.planning_scene import PlanningScene
@@ -92,6 +96,7 @@ class Manipulation(CampaignKind):
         log = ArmLog()
         with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
             sim = build_world(client, scen, world, ctx.rng("placement"))
+            m.update(apply_trial_errors(ctx, sim, p.errors))
             sim.stage = "perceive"  # for the recording (the pick's stages: the executor's)
             sensed = perceive(ctx, sim, scen.sensors.camera, pipe, p.ptu.pan, p.ptu.tilt, p.ptu_settle_s)
             actual = sim.handles_in_base()

@@ -28,6 +28,7 @@ class ManipulationCampaignParams(ManipulationParams):
     ptu_settle_s: float = 0.6
     workspace: WorkspaceSampling | None = Field(None, description=(
         "the workspace study: per trial a tray placement, table height and robot start (see workspace.py)"))
+    errors: bool = Field(True, description="apply the scenario's calibration errors (the profile's: off in ideal, thesis)")
 
 
 def make_params(profile: str, overrides: dict[str, Any], load) -> ManipulationCampaignParams:

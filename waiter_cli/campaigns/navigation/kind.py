@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
+from waiter_cli.campaigns.errors import profiles as with_ideal
 from waiter_cli.campaigns.navigation.params import COUPLED, PROFILES, Goal, NavigationParams, make_params
 from waiter_cli.navigation.navparams import NavParams
 
@@ -62,6 +63,7 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams,
     frame does) and ``nav_error_mm`` the rest (the true pose against the map's drawing)."""
     from waiter_cli.campaigns.navigation.maps import load_nav_map
     from waiter_cli.navigation.navigator import Navigator, driven_length
+    from waiter_cli.sim.calibration import apply_trial_errors
     from waiter_cli.sim.client import open_client
     from waiter_cli.sim.world import build_world
 
@@ -72,6 +74,7 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams,
     t0 = time.perf_counter()
     with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, world, ctx.rng("placement"))
+        errs = apply_trial_errors(ctx, sim, ctx.params.errors)
         crowd = None
         if scen.guests is not None:  # people walking (their own random stream: the others do not shift)
             from waiter_cli.campaigns.navigation.crowd import add_guests
@@ -121,6 +124,7 @@ def drive_trial(ctx: TrialContext, scen, world, goal: Goal, settings: NavParams,
         m.update(guest_metrics(crowd, res, gw))
         if artifacts:
             arts.update(guest_tracks(crowd, frame))
+    m.update(errs)
     return m, res, arts
 
 
@@ -143,14 +147,16 @@ def verdict(res, m) -> tuple[str, str, str]:
 class Navigation(CampaignKind):
     name = "navigation"
     description = "drive to the same goal repeatedly (thesis Table 7)"
-    profiles = tuple(PROFILES)
+    profiles = with_ideal(PROFILES)
     default_profile = "safe"
     key_metrics = ("pos_error_mm", "yaw_error_rad", "nav_time_s", "max_speed")
     params_model = NavigationParams
     coupled = COUPLED
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None, load=None):
-        return make_params(self.params_model, profile, overrides)
+        from waiter_cli.campaigns.errors import with_errors
+
+        return make_params(self.params_model, *with_errors(profile, overrides, "safe"))
 
     def input_files(self, params, resolved) -> dict[str, Path]:
         from waiter_cli.campaigns.navigation.maps import map_files

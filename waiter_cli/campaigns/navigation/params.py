@@ -66,6 +66,7 @@ class NavigationParams(Strict):
     map: str = Field("", description="map YAML (ROS map_server); default scenarios/maps/WORLD.yaml")
     nav: NavParams = NavParams()
     artifacts: bool = True
+    errors: bool = Field(True, description="apply the scenario's calibration errors (the profile's: off in ideal, thesis)")
 
 
 class ScenariosParams(Strict):
@@ -74,6 +75,7 @@ class ScenariosParams(Strict):
     map: str = ""
     nav: NavParams = NavParams()
     artifacts: bool = True
+    errors: bool = Field(True, description="apply the scenario's calibration errors (the profile's: off in ideal, thesis)")
 
 
 def make_params(model: type[Strict], profile: str, overrides: dict[str, Any]) -> Strict:

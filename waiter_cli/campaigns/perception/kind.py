@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from waiter_cli.campaigns.base import CampaignKind, TrialContext, TrialResult
+from waiter_cli.campaigns.errors import profiles as with_ideal
 from waiter_cli.campaigns.perception.params import PROFILES, PerceptionCampaignParams, make_params
 
 AXES = ("x", "y", "z")
@@ -35,16 +36,19 @@ def _round(v: float) -> float:
 class Perception(CampaignKind):
     name = "perception"
     description = "tray handle detection in the depth cloud (thesis Table 5)"
-    profiles = tuple(PROFILES)
+    profiles = with_ideal(PROFILES)
     default_profile = "default"
     key_metrics = ("left_err_3d_mm", "right_err_3d_mm")
 
     def make_params(self, profile: str, overrides: dict[str, Any], scenario=None,
                     load=None) -> PerceptionCampaignParams:
-        return make_params(profile, overrides, scenario)
+        from waiter_cli.campaigns.errors import with_errors
+
+        return make_params(*with_errors(profile, overrides), scenario)
 
     def run_trial(self, ctx: TrialContext) -> TrialResult:
         from waiter_cli.perception.skill import look_and_locate
+        from waiter_cli.sim.calibration import apply_trial_errors
         from waiter_cli.sim.client import open_client
         from waiter_cli.sim.world import build_world
 
@@ -53,13 +57,16 @@ class Perception(CampaignKind):
         t0 = time.perf_counter()
         with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
             sim = build_world(client, scen, world, ctx.rng("placement"))
+            errs = apply_trial_errors(ctx, sim, p.errors)
             sim.stage = "perceive"  # for the recording
             setup_s = time.perf_counter() - t0
             sensed = look_and_locate(ctx, sim, scen.sensors.camera, p.pipeline, p.ptu.pan, p.ptu.tilt,
                                      p.ptu_settle_s)
             actual = sim.handles_in_base() if sim.tray_id is not None else None
         timings = {"setup_s": setup_s, **sensed.timings}
-        return self._score(sensed.estimate, actual, p, timings, sensed.points, sensed.readings[-1])
+        out = self._score(sensed.estimate, actual, p, timings, sensed.points, sensed.readings[-1])
+        out.metrics.update(errs)
+        return out
 
     def _score(self, est, actual, p, timings, points, last) -> TrialResult:
         m: dict[str, Any] = {}

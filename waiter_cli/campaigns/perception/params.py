@@ -28,6 +28,7 @@ class PerceptionCampaignParams(Strict):
     tolerance_m: float = Field((GRIPPER_OPENING - HANDLE_WIDTH) / 2, gt=0,
                                description="3D error above which a handle estimate fails (gripper slack)")
     ptu_settle_s: float = Field(0.6, ge=0, description="simulated time for the PTU to reach its target")
+    errors: bool = Field(True, description="apply the scenario's calibration errors (the profile's: off in ideal, thesis)")
 
 
 def handle_style(scenario) -> str | None:

@@ -1,0 +1,179 @@
+"""Look again at the pre-grasp: the grippers against the handles in one Xtion cloud (issue 26).
+
+With calibration errors (``config/errors.py``) an open-loop pick from one depth cloud lands the
+fingers where the camera's extrinsic and the arms' joint zeros put them, 5-15 mm off. At the
+pre-grasp the fingers and the handles are in the same cloud, so their relative offset is immune
+to the camera's error, and the gripper's offset from where the arm's kinematics says it is
+holds the arm's error too. ``measure_offsets``: one depth frame from the camera where it is
+(the PTU has not moved since the handles were perceived), expressed in base_footprint through
+the nominal kinematics and the PTU encoders; per arm, the nominal gripper (``wrist_roll_link``
+and the two fingers: the URDF's collision boxes sampled on their faces, posed by Pinocchio FK
+from the arm's encoders and the commanded finger opening) is registered onto the cloud points
+near it by translation-only ICP (trimmed: points farther than ``gate_m`` from the model are
+left out, the gate shrinking each round). The registration's translation d = observed - FK is
+the sum of the camera's and the arm's errors where the gripper is; the approach then ends at
+the planned grasp minus d (``PickPlace``: a Cartesian approach by ``approach - d``), so the
+fingers reach the handle as the cloud saw it relative to them.
+
+Pure geometry except the capture (``sim.camera``); no ground truth is read.
+"""
+
+from __future__ import annotations
+
+import functools
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import Field
+
+from waiter_cli.config.base import Strict
+
+
+class ServoParams(Strict):
+    """The pre-grasp look (off: the open-loop pick, the negative control)."""
+
+    enabled: bool = Field(True, description="look again at the pre-grasp and correct the approach")
+    crop_m: float = Field(0.05, gt=0, description="cloud points within this of the nominal gripper are candidates")
+    gate_m: tuple[float, float] = Field((0.008, 0.004), description="ICP trimming distance, first and last round (m)")
+    rounds: int = Field(8, ge=1, le=50)
+    min_points: int = Field(40, ge=3, description="fewer matched points: no correction for that arm")
+    max_correction_m: float = Field(0.03, gt=0, description="a larger measured offset is not trusted (no correction)")
+
+
+GRIPPER_LINKS = ("wrist_roll_link", "gripper_finger1_link", "gripper_finger2_link")
+
+
+@functools.lru_cache(maxsize=4)
+def _boxes(urdf: str, side: str) -> tuple:
+    """(link, origin xyz, size) of the collision boxes of a gripper's links, from the URDF."""
+    root = ET.parse(urdf).getroot()
+    out = []
+    for link in root.findall("link"):
+        name = link.get("name")
+        if name not in {f"{side}_arm_{n}" for n in GRIPPER_LINKS}:
+            continue
+        for col in link.findall("collision"):
+            box = col.find("geometry/box")
+            if box is None:
+                continue
+            org = col.find("origin")
+            xyz = [float(v) for v in (org.get("xyz", "0 0 0") if org is not None else "0 0 0").split()]
+            out.append((name, tuple(xyz), tuple(float(v) for v in box.get("size").split())))
+    return tuple(out)
+
+
+def _box_surface(xyz, size, step: float = 0.002) -> np.ndarray:
+    """Points on the six faces of an axis-aligned box (its link frame)."""
+    half = np.asarray(size) / 2
+    pts = []
+    for ax in range(3):
+        u, v = [a for a in range(3) if a != ax]
+        gu = np.linspace(-half[u], half[u], max(2, int(np.ceil(size[u] / step)) + 1))
+        gv = np.linspace(-half[v], half[v], max(2, int(np.ceil(size[v] / step)) + 1))
+        U, V = np.meshgrid(gu, gv)
+        for sgn in (-1, 1):
+            p = np.zeros((U.size, 3))
+            p[:, u], p[:, v], p[:, ax] = U.ravel(), V.ravel(), sgn * half[ax]
+            pts.append(p)
+    return np.concatenate(pts) + np.asarray(xyz)
+
+
+def gripper_model(kin, side: str, q7, finger_q: float) -> np.ndarray:
+    """The nominal gripper's surface points in base_footprint for the encoders' ``q7``."""
+    joints = dict(kin.arm_joints(side, q7))
+    joints[f"{side}_arm_gripper_finger1_joint"] = float(finger_q)
+    joints[f"{side}_arm_gripper_finger2_joint"] = -float(finger_q)
+    pts = []
+    for name, xyz, size in _boxes(str(kin.urdf), side):
+        T = kin.fk(name, joints)
+        local = _box_surface(xyz, size)
+        pts.append(local @ T[:3, :3].T + T[:3, 3])
+    return np.concatenate(pts)
+
+
+@dataclass
+class Registration:
+    offset: np.ndarray   # observed - nominal (base_footprint, m)
+    n: int               # matched points in the last round
+    rms: float           # their residual (m)
+    ok: bool
+
+
+def register(model: np.ndarray, cloud: np.ndarray, sp: ServoParams) -> Registration:
+    """Translation-only trimmed ICP of the observed points near ``model`` onto it."""
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(model)
+    d0, _ = tree.query(cloud, distance_upper_bound=sp.crop_m)
+    obs = cloud[np.isfinite(d0)]
+    t = np.zeros(3)
+    n, rms = 0, float("nan")
+    if len(obs) < sp.min_points:
+        return Registration(t, len(obs), rms, False)
+    t = _coarse(tree, obs, sp)
+    for g in np.geomspace(sp.gate_m[0], sp.gate_m[1], sp.rounds):
+        d, i = tree.query(obs - t)
+        keep = d < g
+        n = int(keep.sum())
+        if n < sp.min_points:
+            return Registration(t, n, rms, False)
+        t = t + np.mean((obs - t)[keep] - model[i[keep]], axis=0)
+        rms = float(np.sqrt(np.mean(d[keep] ** 2)))
+    ok = bool(np.linalg.norm(t) <= sp.max_correction_m)
+    return Registration(t, n, rms, ok)
+
+
+def _coarse(tree, obs: np.ndarray, sp: ServoParams, step: float = 0.004) -> np.ndarray:
+    """The translation on a ``step`` grid within ``max_correction_m`` that puts the most of
+    (a fixed subsample of) the points within ``step`` of the model: ICP's start, so an offset
+    larger than its gate is still caught."""
+    sub = obs[:: max(1, len(obs) // 400)]
+    g = np.arange(-sp.max_correction_m, sp.max_correction_m + 1e-9, step)
+    grid = np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3)
+    d, _ = tree.query((sub[None, :, :] - grid[:, None, :]).reshape(-1, 3), distance_upper_bound=step)
+    score = np.isfinite(d).reshape(len(grid), len(sub)).sum(axis=1)
+    return grid[int(np.argmax(score))]
+
+
+def measure_offsets(sim, sp: ServoParams, q: dict, finger_q: dict, rng: np.random.Generator) -> dict:
+    """Per arm (``right``, ``left``) the Registration of its gripper in one fresh depth frame."""
+    from waiter_cli.kinematics.phoebe import shared_kinematics
+    from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
+
+    kin = shared_kinematics()
+    cam = DepthCamera(sim.client, sim.scenario.sensors.camera)
+    frame = cam.capture(camera_pose_world(sim), rng)
+    cloud = to_frame(frame.points, kin.camera_pose(*sim.robot.ptu_angles()))
+    return {side: register(gripper_model(kin, side, q[side], finger_q[side]), cloud, sp) for side in q}
+
+
+def corrected_approach(run, q_r, q_l, path, delta_r, delta_l) -> np.ndarray:
+    """``PickPlace``'s approach after the pre-grasp look: per arm a Cartesian line by
+    ``delta - offset`` from where the arm is (``path`` unchanged for an arm whose gripper was
+    not found, and entirely when neither was or a corrected line is not feasible). Records
+    ``servo_<side>_{dx,dy,dz}_mm``, ``servo_<side>_n`` and ``servo_applied`` in the row."""
+    from waiter_cli.manipulation import kinematics as K
+
+    sim, sp, mp = run.sim, run.p.servo, run.p.motion
+    rng = np.random.default_rng(run.rng.bit_generator.seed_seq.spawn(1)[0])  # its own stream: no draw of run.rng
+    q = {"right": sim.robot.arm_positions("right"), "left": sim.robot.arm_positions("left")}
+    regs = measure_offsets(sim, sp, q, {s: sim.robot.gripper_position(s) for s in q}, rng)
+    for side, r in regs.items():
+        for a, v in zip("xyz", r.offset):
+            run.m[f"servo_{side}_d{a}_mm"] = round(1000 * float(v), 2)
+        run.m[f"servo_{side}_n"] = r.n
+    run.m["servo_applied"] = 0
+    if not any(r.ok for r in regs.values()):
+        return path
+    paths = []
+    for side, arm, q0, delta in (("right", run.ar, q_r, delta_r), ("left", run.al, q_l, delta_l)):
+        d = np.asarray(delta, float) - (regs[side].offset if regs[side].ok else 0.0)
+        cr = K.cartesian_path(arm, q0, d, mp.eef_step, mp.jump_threshold, saturate=mp.saturate,
+                              subdivide=mp.subdivide_jumps)
+        if not cr.ok:
+            return path
+        paths.append(cr.path)
+    run.m["servo_applied"] = 1
+    run.mirrored = False  # each arm corrected on its own: the left no longer mirrors the right
+    return run._both(paths[0], paths[1])
