@@ -35,7 +35,9 @@ One control cycle (``controller_hz``, 10 Hz):
    widened by ``recovery_inflation_step`` per recovery; after ``max_recoveries`` it gives up
    (the recovery itself: :mod:`.recovery`; the parameters: :mod:`.navparams`);
 5. DWA picks (v, w); the wheels get the command ramped within the acceleration limits at
-   every physics step (no slipping wheel on a velocity step);
+   every physics step (no slipping wheel on a velocity step). Moving people (``p.people``,
+   :mod:`.people`): tracked from the scans, not marked, predicted by DWA; blocked with one
+   near, the robot waits up to ``people.wait_s`` before the recovery;
 6. at the goal DWA rotates to the goal yaw slowing to ``final_min_rot``; after the robot
    settled the pose is refined on a fresh scan and, if the yaw is still off by more than the
    tolerance, it aligns again (up to ``final_checks`` times).

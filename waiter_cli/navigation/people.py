@@ -16,9 +16,12 @@ One update per scan (:meth:`PeopleTracker.update`, arrays in, arrays out, no sim
    (constant velocity), within ``gate_m``; an alpha-beta filter (``alpha``, ``beta``) updates a
    matched track's position and velocity; unmatched candidates start tracks; a track not seen
    for ``lost_s`` is dropped;
-4. a track is a moving person (``dynamic``, latched) once it has been seen ``min_hits`` times,
-   moves faster than ``min_speed`` and has travelled ``min_travel_m`` from where it was first
-   seen; a box that is not in the map (Table 8) stays a static track and is marked as before.
+4. a track is a moving person (``dynamic``) once it has been seen ``min_hits`` times, moves
+   faster than ``min_speed`` (the filter's velocity and its mean speed over the last
+   ``moving_window_s``) and has travelled ``min_travel_m`` from where it was first seen; a box
+   that is not in the map (Table 8), whose cluster centre wanders as the viewpoint changes,
+   stays a static track and is marked as before. A person slower than ``still_speed`` on
+   average over ``still_window_s`` is static again (marked) until it moves on.
 
 Outputs: the beams explained by moving people (not to be marked in the obstacle layer), the
 people's predicted positions and velocities (``people``, for the local planner), and the
@@ -139,24 +142,46 @@ class PeopleTracker:
             if sp > p.max_speed:
                 tr.v *= p.max_speed / sp
             tr.t, tr.hits = t, tr.hits + 1
-            tr.history.append(tr.x.copy())
-            del tr.history[:-50]
-            if not tr.dynamic and tr.hits >= p.min_hits and float(np.hypot(*tr.v)) > p.min_speed \
+            tr.history.append((t, *tr.x))
+            del tr.history[:-60]
+            moving = self._moving(tr, t)
+            if not tr.dynamic and tr.hits >= p.min_hits and moving \
                     and float(np.hypot(*(tr.x - tr.first))) > p.min_travel_m:
                 tr.dynamic = True
                 self.dynamic_ids.add(tr.id)
-                self._to_clear.extend(tr.history)  # marks made before it was known to move
+                self._to_clear.extend(np.array(tr.history)[:, 1:])  # marks made before it was known to move
+            elif tr.dynamic and self._still(tr, t):
+                tr.dynamic = False  # stood still for long: an obstacle (marked) until it moves again
+                tr.first = tr.x.copy()
             if tr.dynamic:
                 self._to_clear.append(tr.x.copy())
             out.append((tr, cands[i]))
             used.add(i)
         for i, c in enumerate(cands):
             if i not in used:
-                tr = Track(self._next_id, c[0].copy(), np.zeros(2), t, c[0].copy(), history=[c[0].copy()])
+                tr = Track(self._next_id, c[0].copy(), np.zeros(2), t, c[0].copy(), history=[(t, *c[0])])
                 self._next_id += 1
                 self.tracks.append(tr)
                 out.append((tr, c))
         return out
+
+    def _mean_speed(self, tr: Track, t: float, window: float) -> float | None:
+        """The track's mean speed over the last ``window`` seconds (None: not that long yet)."""
+        old = [h for h in tr.history if t - h[0] >= window]
+        if not old:
+            return None
+        t0, x0, y0 = old[-1]
+        return float(np.hypot(tr.x[0] - x0, tr.x[1] - y0)) / max(t - t0, 1e-6)
+
+    def _moving(self, tr: Track, t: float) -> bool:
+        """Moving on average over ``moving_window_s`` (not a static object whose cluster
+        centre wanders as the robot's viewpoint changes) and by the filter's velocity."""
+        m = self._mean_speed(tr, t, self.p.moving_window_s)
+        return m is not None and m > self.p.min_speed and float(np.hypot(*tr.v)) > self.p.min_speed
+
+    def _still(self, tr: Track, t: float) -> bool:
+        m = self._mean_speed(tr, t, self.p.still_window_s)
+        return m is not None and m < self.p.still_speed
 
     # ------------------------------------------------------------------ outputs
     def people(self, t: float) -> np.ndarray:
