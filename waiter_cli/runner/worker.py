@@ -92,11 +92,18 @@ def run_one(resolved, trial: int, gui: bool = False, record: bool | None = None)
 
     seed = resolved.campaign.seed
     kind = get_kind(resolved.campaign.kind)
-    t0 = time.perf_counter()
+    from waiter_cli.sim.world import SIMULATED
+
+    t0, c0 = time.perf_counter(), time.process_time()
+    SIMULATED[0] = 0.0
     try:
         with recording(trial < resolved.campaign.keep_artifacts if record is None else record) as rec:
             result = kind.run_trial(TrialContext(trial, seed, resolved, gui=gui))
         result.artifacts = {**result.artifacts, **rec.arrays()}
+        # every kind's rows: simulated seconds (the kind's own figure if it has one, else every
+        # SimWorld's physics steps) and the trial process's CPU seconds (timing columns, ``_s``)
+        result.metrics.setdefault("sim_time_s", round(SIMULATED[0], 3))
+        result.metrics.setdefault("trial_cpu_s", round(time.process_time() - c0, 3))
     except Exception as exc:  # a trial's failure to run is data, not a crash of the campaign
         tb = traceback.extract_tb(exc.__traceback__)
         where = f" at {os.path.basename(tb[-1].filename)}:{tb[-1].lineno}" if tb else ""

@@ -122,6 +122,11 @@ def _wrap(a: float) -> float:
     return math.atan2(math.sin(a), math.cos(a))
 
 
+# simulated seconds stepped by every SimWorld of this process (the runner's ``sim_time_s``
+# of kinds that do not report their own; reset per trial by ``runner.worker.run_one``)
+SIMULATED = [0.0]
+
+
 @dataclass
 class SimWorld:
     client: int
@@ -152,6 +157,7 @@ class SimWorld:
             p.stepSimulation(physicsClientId=self.client)
             for h in after:
                 h()
+        SIMULATED[0] += int(n) * p.getPhysicsEngineParameters(physicsClientId=self.client)["fixedTimeStep"]  # ~1.5 us
 
     def step_seconds(self, seconds: float) -> int:
         n = int(round(seconds / self.scenario.physics.timestep))
