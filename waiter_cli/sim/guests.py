@@ -26,7 +26,8 @@ furniture U0 10 m^2/s^2, R 0.2 m (HM95). A repulsion from someone ahead also pus
 (``SIDESTEP`` of its magnitude, to the side the guest's goal lies on, else to the right), so
 two people walking at each other, or a guest walking at the robot, pass instead of standing
 nose to nose (the circular model's deadlock). Within ``YIELD_M`` of the robot a guest does
-not walk further towards it (so a contact is the robot driving into someone). Overlapping guests are pushed apart (bodies do
+not walk further towards it, nor does its own step take it closer (so a contact is the robot
+driving into someone). Overlapping guests are pushed apart (bodies do
 not interpenetrate). A guest walks its route's waypoints in order (next within 0.3 m, or when
 it got no 0.3 m nearer in 4 s: blocked, it changes its mind), then starts again. The robot's true pose is what the guests react to (they are part of the
 simulated world, not of the navigation stack).
@@ -281,7 +282,7 @@ class GuestCrowd:
         cap = 1.3 * self.v0
         self.vel *= np.minimum(1.0, cap / np.maximum(speed, 1e-9))[:, None]
         self.vel = self._not_into_robot(self.vel, pose)
-        self.pos = self._separated(self.pos + self.vel * dt)
+        self.pos = self._kept_off_robot(self.pos, self._separated(self.pos + self.vel * dt), pose)
         for i in range(self.n):
             d = float(np.hypot(*(self.routes[i][self.target[i]] - self.pos[i])))
             if d < self._best[i] - STUCK_M:
@@ -316,6 +317,23 @@ class GuestCrowd:
         near = d - self.setup.radius < YIELD_M
         towards = np.minimum(0.0, (vel * n).sum(-1))  # negative: towards the robot
         return vel - np.where(near, towards, 0.0)[:, None] * n
+
+    def _kept_off_robot(self, old: np.ndarray, new: np.ndarray, pose) -> np.ndarray:
+        """No guest's own step takes it closer than ``YIELD_M`` to the robot (as it stands
+        now): such a step slides along the footprint (its part towards it removed), or, if that
+        still closes in, is not taken. Only the robot's motion can then bring it closer."""
+        outline = self._robot_outline_world(pose)
+        r = self.setup.radius
+        d_old, n_old = polygon_distance(old, outline)
+        d_new, _ = polygon_distance(new, outline)
+        bad = (d_new - r < YIELD_M) & (d_new < d_old)
+        if not bad.any():
+            return new
+        step = new - old
+        slide = old + step - np.minimum(0.0, (step * n_old).sum(-1))[:, None] * n_old
+        d_slide, _ = polygon_distance(slide, outline)
+        fixed = np.where(((d_slide - r >= YIELD_M) | (d_slide >= d_old))[:, None], slide, old)
+        return np.where(bad[:, None], fixed, new)
 
     def _separated(self, pos: np.ndarray) -> np.ndarray:
         """Bodies do not pass through each other: overlapping guests are pushed apart
