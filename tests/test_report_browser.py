@@ -40,7 +40,7 @@ def page(tmp_path_factory):
     spec.write_text(yaml.safe_dump({"name": "lookaway", "kind": "perception", "scenario": "cafe_thesis",
                                     "trials": 1, "seed": 2026, "params": {"ptu": {"pan": 1.4, "tilt": -0.7}}}))
     run_campaign(spec, root)
-    from waiter_cli.cli_report import report
+    from waiter_cli.replay.report import report
 
     report(root)
     check = root / "report_check.html"

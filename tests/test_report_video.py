@@ -7,7 +7,6 @@ from __future__ import annotations
 import re
 import subprocess
 import sys
-import time
 
 import pytest
 import yaml
@@ -16,13 +15,9 @@ from waiter_cli.api import run_campaign
 
 LOOK_AWAY = {"name": "lookaway", "kind": "perception", "scenario": "cafe_thesis", "trials": 2, "seed": 2026,
              "keep_artifacts": 1, "params": {"ptu": {"pan": 1.4, "tilt": -0.7}}}  # no tray in view: both fail
-
-
-def _child_cpu() -> float:
-    import resource
-
-    u = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return u.ru_utime + u.ru_stime
+# two passing trials, the first kept: the second passes beyond keep_artifacts, so it has no recording
+PASSING = {"name": "perception", "kind": "perception", "scenario": "cafe_thesis", "trials": 2, "seed": 2026,
+           "keep_artifacts": 1}
 
 
 def _waiter(*args, timeout=180):
@@ -36,8 +31,10 @@ def root(tmp_path_factory):
     spec = root.parent / "lookaway.yaml"
     spec.write_text(yaml.safe_dump(LOOK_AWAY))
     run_campaign(spec, root)
-    run_campaign("perception", root, trials=1)
-    from waiter_cli.cli_report import report
+    passing = root.parent / "passing.yaml"
+    passing.write_text(yaml.safe_dump(PASSING))
+    run_campaign(passing, root)
+    from waiter_cli.replay.report import report
 
     report(root)  # what `waiter report` runs; renders the clips
     return root
@@ -48,9 +45,15 @@ def test_failed_recorded_trial_gets_a_video_whose_file_exists(root):
 
     page, md = (root / "report.html").read_text(), (root / "report.md").read_text()
     videos = re.findall(r'<video controls muted preload="metadata" src="([^"]+)">', page)
-    assert "lookaway/artifacts/trial_0000.mp4" in videos          # the failed, recorded trial
+    assert "lookaway/artifacts/trial_0000.mp4" in videos          # the failed, kept trial
+    # a failed trial beyond keep_artifacts keeps its recording alone (motion_NNNN.npz), so it is clipped too
+    assert (root / "lookaway/artifacts/motion_0001.npz").is_file()
+    assert not (root / "lookaway/artifacts/trial_0001.npz").exists()
+    assert "lookaway/artifacts/trial_0001.mp4" in videos
     assert "perception/artifacts/trial_0000.mp4" in videos        # one passing trial per configuration
-    assert not any("lookaway/artifacts/trial_0001" in v for v in videos)  # not recorded (keep_artifacts 1)
+    # the passing trial beyond keep_artifacts is not recorded, so not clipped
+    assert not (root / "perception/artifacts/motion_0001.npz").exists()
+    assert not any("perception/artifacts/trial_0001" in v for v in videos)
     assert "(lookaway/artifacts/trial_0000.mp4)" in md and "Trial 0, fail: perception:" in md
     for src in videos:
         reader = imageio.get_reader(root / src)
@@ -63,13 +66,9 @@ def test_failed_recorded_trial_gets_a_video_whose_file_exists(root):
 def test_report_reuses_the_clips_and_builds_fast(root):
     clip = root / "lookaway" / "artifacts" / "trial_0000.mp4"
     before = clip.stat().st_mtime_ns
-    cpu0, t0 = _child_cpu(), time.perf_counter()
     r = _waiter("report", root)
-    cpu, wall = _child_cpu() - cpu0, time.perf_counter() - t0
     assert r.returncode == 0, r.stderr
-    assert clip.stat().st_mtime_ns == before      # cached, not rendered again
-    # CPU time, not wall: the shared test machine may be loaded (wall is printed for the record)
-    assert cpu < 5.0, f"report took {cpu:.1f} s of CPU ({wall:.1f} s wall) with the clips cached"
+    assert clip.stat().st_mtime_ns == before      # cached, not rendered again (its speed: benchmarks/report.py)
     clip.unlink()
     r = _waiter("report", root, "--no-clips")
     assert r.returncode == 0 and not clip.exists()     # --no-clips renders nothing new ...

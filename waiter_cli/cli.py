@@ -318,7 +318,7 @@ def map_cmd(world: str = typer.Argument(..., help="world name or file (e.g. cafe
 def report_cmd(folder: Path = typer.Argument(Path("results"), help="folder holding campaign result folders"),
                no_clips: bool = typer.Option(False, "--no-clips", help="render no new clips (cached ones are shown)")):
     """Collect every campaign under FOLDER into FOLDER/report.md and report.html, with clips of recorded trials."""
-    from waiter_cli.cli_report import report
+    from waiter_cli.replay.report import report
 
     path = report(folder, clips=not no_clips)
     typer.echo(f"report: {path}")

@@ -33,7 +33,10 @@ class TrialInfo:
 
 
 def artifact_path(folder: Path, trial: int) -> Path:
-    return Path(folder) / "artifacts" / f"trial_{trial:04d}.npz"
+    """The file holding trial ``trial``'s recording (``report.clips.recording``)."""
+    from waiter_cli.report.clips import recording
+
+    return recording(folder, trial)
 
 
 def load_trial(folder: Path, trial: int) -> TrialInfo:
@@ -59,7 +62,7 @@ def load_trial(folder: Path, trial: int) -> TrialInfo:
         raise UserError(f"--trial {trial}: not in {csv_path} ({have})")
     npz = artifact_path(folder, trial)
     keep = campaign.get("campaign", {}).get("keep_artifacts", "?")
-    hint = f"only the kept trials are recorded (trial < keep_artifacts = {keep})"
+    hint = f"recordings are kept for the trials below keep_artifacts = {keep} and for every trial that did not pass"
     if not npz.is_file():
         raise UserError(f"{npz}: trial {trial} has no recording ({hint})")
     with np.load(npz, allow_pickle=False) as data:

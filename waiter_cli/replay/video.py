@@ -62,17 +62,31 @@ def _wrap(text: str, width: int) -> list[str]:
     return textwrap.wrap(text, width) or [""]
 
 
-def write_clip(info, out: Path, view: str = "top", fps: float = 20.0, progress=None) -> int:
-    """Render ``info``'s recording (``scene.TrialInfo``) from ``view`` into ``out``; the frame
-    count. ``progress(done, total)`` after each frame."""
+def clip_times(duration: float, fps: float, max_seconds: float | None = None) -> np.ndarray:
+    """The simulated times of a clip's frames: every ``1 / fps`` s (the clip plays in real time),
+    or, when that would run longer than ``max_seconds``, as many frames evenly spread (sped up)."""
+    times = frame_times(duration, fps)
+    if max_seconds is None or len(times) <= int(round(max_seconds * fps)) + 1:
+        return times
+    return np.linspace(0.0, duration, int(round(max_seconds * fps)) + 1)
+
+
+def write_clip(info, out: Path, view: str = "top", fps: float = 20.0, progress=None,
+               max_seconds: float | None = None, hold_s: float = 0.0, quality: int = 7) -> int:
+    """Render ``info``'s recording (``scene.TrialInfo``) from ``view`` into ``out`` (through a
+    ``.part`` file); the frame count. ``max_seconds``: a longer trial is sped up to that length
+    (:func:`clip_times`; the overlay's clock shows simulated time); ``hold_s``: the last frame is
+    held that long, so the outcome banner can be read. ``progress(done, total)`` after each
+    rendered frame."""
     import imageio.v2 as imageio
 
     from waiter_cli.replay.scene import trial_scene
     from waiter_cli.sim.playback import Playback, ViewCamera
 
     m = info.motion
-    times = frame_times(m.duration, fps)
+    times = clip_times(m.duration, fps, max_seconds)
     samples = np.clip(np.searchsorted(m.t, times + 1e-9, side="right") - 1, 0, len(m.t) - 1)
+    held = int(round(hold_s * fps))
     pb = Playback(*trial_scene(info.campaign, info.trial), m)
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -80,18 +94,21 @@ def write_clip(info, out: Path, view: str = "top", fps: float = 20.0, progress=N
     try:
         cam, overlay = ViewCamera(view, pb), Overlay(info.trial, info.row, m.duration)
         writer = imageio.get_writer(tmp, format="FFMPEG", fps=fps, codec="libx264", pixelformat="yuv420p",
-                                    macro_block_size=8, quality=7, ffmpeg_log_level="error")
+                                    macro_block_size=8, quality=quality, ffmpeg_log_level="error")
         try:
+            frame = None
             for f, (t, i) in enumerate(zip(times, samples)):
                 pb.show(int(i))
-                writer.append_data(overlay.draw(cam.render(float(t)), float(t), m.stage[i]))
+                frame = overlay.draw(cam.render(float(t)), float(t), m.stage[i])
+                writer.append_data(frame)
                 if progress is not None:
                     progress(f + 1, len(times))
+            for _ in range(held if frame is not None else 0):
+                writer.append_data(frame)
         finally:
             writer.close()
         tmp.replace(out)
     finally:
         pb.close()
-        if tmp.exists():
-            tmp.unlink()
-    return len(times)
+        tmp.unlink(missing_ok=True)
+    return len(times) + (held if len(times) else 0)

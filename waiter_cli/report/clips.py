@@ -1,8 +1,9 @@
 """The report's clips of recorded trials: which trials, where their MP4s are cached, and the blocks.
 
 Per campaign: every failed (or erred) trial with a recording, up to ``CAP``, then one passing
-trial per configuration. A trial is recorded when its ``artifacts/trial_NNNN.npz`` holds
-``motion_t`` (``sim.recorder``); one without a recording is not clipped. The clip is cached as
+trial per configuration. A trial is recorded when its ``artifacts/trial_NNNN.npz`` (a kept trial)
+or ``artifacts/motion_NNNN.npz`` (a later one that did not pass) holds ``motion_t``
+(``sim.recorder``); one without a recording is not clipped. The clip is cached as
 ``artifacts/trial_NNNN.mp4`` (the file ``waiter replay`` writes by default) and re-used while it
 is newer than the recording. Rendering lives in a higher layer (``waiter_cli.replay``): the
 caller passes ``render(folder, trial, out)``; without it only clips that exist are shown.
@@ -21,7 +22,10 @@ Render = Callable[[Path, int, Path], None]
 
 
 def recording(folder: Path, trial: int) -> Path:
-    return Path(folder) / "artifacts" / f"trial_{trial:04d}.npz"
+    """Where trial ``trial``'s recording is: in a kept trial's ``artifacts/trial_NNNN.npz``, else
+    (a later trial that did not pass) ``artifacts/motion_NNNN.npz``, which holds it alone."""
+    kept = Path(folder) / "artifacts" / f"trial_{trial:04d}.npz"
+    return kept if kept.exists() else kept.with_name(f"motion_{trial:04d}.npz")
 
 
 def clip_path(folder: Path, trial: int) -> Path:

@@ -158,14 +158,16 @@ def prepare(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
     (out_dir / "campaign.yaml").write_text(yaml.safe_dump(resolved.as_dict(), sort_keys=False))
 
 
-def save_artifacts(out_dir: Path, trial: int, artifacts: dict) -> None:
+def save_artifacts(out_dir: Path, trial: int, artifacts: dict, name: str = "trial") -> None:
+    """``artifacts/<name>_NNNN.npz``: ``trial`` for a kept trial's artifacts (what the plots
+    read), ``motion`` for the recording alone of a later trial that did not pass."""
     if not artifacts:
         return
     d = out_dir / "artifacts"
     d.mkdir(exist_ok=True)
-    tmp = d / f"trial_{trial:04d}.tmp.npz"
+    tmp = d / f"{name}_{trial:04d}.tmp.npz"
     np.savez_compressed(tmp, **artifacts)
-    os.replace(tmp, d / f"trial_{trial:04d}.npz")
+    os.replace(tmp, d / f"{name}_{trial:04d}.npz")
 
 
 def run_campaign(resolved: Resolved, out_root: Path, workers: int | None = None, fresh: bool = False,
@@ -262,6 +264,9 @@ def _run_pending(runner, campaigns: list[Resolved], jobs: list[tuple[int, int]],
                 with stop.held():
                     if i < campaigns[k].campaign.keep_artifacts:
                         save_artifacts(dirs[k], i, artifacts)
+                    else:  # a trial that did not pass keeps its motion recording (for waiter replay)
+                        save_artifacts(dirs[k], i, {n: a for n, a in artifacts.items() if n.startswith("motion_")},
+                                       name="motion")
                     stores[k].add(row)
                 if on_row:
                     on_row(k, row)

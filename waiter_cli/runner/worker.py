@@ -86,7 +86,10 @@ def is_runner_failure(row: dict) -> bool:
 
 def run_one(resolved, trial: int, gui: bool = False, record: bool | None = None) -> tuple[dict, dict]:
     """Run trial ``trial``; never raises for the trial's own exceptions (they become an error row).
-    ``record``: its motion in the artifacts (``sim.recorder``); default: for the kept trials."""
+    ``record``: its motion in the artifacts (``sim.recorder``); default: every trial is recorded
+    (it only reads the simulator, under 1 % of the CPU), and the recording is returned for the
+    kept trials (``keep_artifacts``) and for every trial that did not pass, so a failure can be
+    watched (``waiter replay``)."""
     from waiter_cli.campaigns.registry import get_kind
     from waiter_cli.sim.recorder import recording
 
@@ -97,9 +100,10 @@ def run_one(resolved, trial: int, gui: bool = False, record: bool | None = None)
     t0, c0 = time.perf_counter(), time.process_time()
     SIMULATED[0] = 0.0
     try:
-        with recording(trial < resolved.campaign.keep_artifacts if record is None else record) as rec:
+        with recording(True if record is None else record) as rec:
             result = kind.run_trial(TrialContext(trial, seed, resolved, gui=gui))
-        result.artifacts = {**result.artifacts, **rec.arrays()}
+        if record or trial < resolved.campaign.keep_artifacts or result.status != "pass":
+            result.artifacts = {**result.artifacts, **rec.arrays()}
         # every kind's rows: simulated seconds (the kind's own figure if it has one, else every
         # SimWorld's physics steps) and the trial process's CPU seconds (timing columns, ``_s``)
         result.metrics.setdefault("sim_time_s", round(SIMULATED[0], 3))

@@ -20,59 +20,19 @@ VIEWS = {"perception": "orbit", "manipulation": "orbit"}
 DEFAULT_VIEW = "top"
 
 
-def clip_times(duration: float, fps: float = FPS, max_seconds: float = MAX_SECONDS):
-    """The simulated times of a clip's frames: real time up to ``max_seconds``, else evenly spread."""
-    import numpy as np
-
-    n = min(int(np.floor(duration * fps + 1e-6)) + 1, int(round(max_seconds * fps)) + 1)
-    return np.linspace(0.0, duration, max(n, 1))
-
-
 def render_clip(folder: Path, trial: int, out: Path, view: str | None = None, fps: float = FPS,
                 max_seconds: float = MAX_SECONDS, progress: Callable[[int, int], None] | None = None) -> int:
-    """Write trial ``trial`` of results folder ``folder`` as an H.264 MP4 ``out`` (through a
-    ``.part`` file) from ``view`` (None: the kind's, ``VIEWS``); the frames written.
-    ``progress(done, total)`` after each rendered frame."""
-    import imageio.v2 as imageio
-    import numpy as np
-
+    """Write trial ``trial`` of results folder ``folder`` as a short H.264 MP4 ``out`` from ``view``
+    (None: the kind's, ``VIEWS``); the frames written (``video.write_clip``)."""
     from waiter_cli.runner.worker import quiet_fds
 
     with quiet_fds():  # pybullet prints on import and connect
-        from waiter_cli.replay.scene import load_trial, trial_scene
-        from waiter_cli.replay.video import Overlay
-        from waiter_cli.sim.playback import Playback, ViewCamera
+        from waiter_cli.replay.scene import load_trial
+        from waiter_cli.replay.video import write_clip
 
         info = load_trial(folder, trial)
-        m = info.motion
-        times = clip_times(m.duration, fps, max_seconds)
-        samples = np.clip(np.searchsorted(m.t, times + 1e-9, side="right") - 1, 0, len(m.t) - 1)
-        pb = Playback(*trial_scene(info.campaign, info.trial), m)
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.stem + ".part" + out.suffix)
-    try:
-        view = view or VIEWS.get(info.kind, DEFAULT_VIEW)
-        cam, overlay = ViewCamera(view, pb), Overlay(info.trial, info.row, m.duration)
-        writer = imageio.get_writer(tmp, format="FFMPEG", fps=fps, codec="libx264", pixelformat="yuv420p",
-                                    macro_block_size=8, quality=6, ffmpeg_log_level="error")
-        try:
-            frame = None
-            for f, (t, i) in enumerate(zip(times, samples)):
-                pb.show(int(i))
-                frame = overlay.draw(cam.render(float(t)), float(t), m.stage[i])
-                writer.append_data(frame)
-                if progress is not None:
-                    progress(f + 1, len(times))
-            for _ in range(int(HOLD_S * fps)):
-                writer.append_data(frame)
-        finally:
-            writer.close()
-        tmp.replace(out)
-    finally:
-        pb.close()
-        tmp.unlink(missing_ok=True)
-    return len(times) + int(HOLD_S * fps)
+        return write_clip(info, out, view or VIEWS.get(info.kind, DEFAULT_VIEW), fps, progress,
+                          max_seconds=max_seconds, hold_s=HOLD_S, quality=6)
 
 
 def report(folder: Path, clips: bool = True) -> Path:
