@@ -192,8 +192,11 @@ def run_suite_cmd(
     _check_junit_path(junit)
     n = len(loaded.campaigns)
     with RunProgress(f"suite {loaded.suite.name}", loaded.total_trials) as bars:
-        outcomes, report = run_suite(loaded, out, workers=workers, fresh=fresh, junit=junit,
-                                     on_campaign=lambda i, r: bars.campaign(r.campaign.name, f"{i + 1}/{n}"))
+        outcomes, _ = run_suite(loaded, out, workers=workers, fresh=fresh, junit=junit, report=False,
+                                on_campaign=lambda i, r: bars.campaign(r.campaign.name, f"{i + 1}/{n}"))
+    from waiter_cli.replay.report import report as write_report  # the report with its clips (rendered here)
+
+    report = write_report(out) if any(o.info is not None for o in outcomes) else None
     console = Console()
     console.print(f"suite {loaded.suite.name}: {n} campaigns", markup=False, highlight=False)
     _print_outcomes(console, outcomes)
@@ -313,17 +316,6 @@ def map_cmd(world: str = typer.Argument(..., help="world name or file (e.g. cafe
         raise typer.Exit(1)
 
 
-@app.command("report")
-@guarded
-def report_cmd(folder: Path = typer.Argument(Path("results"), help="folder holding campaign result folders"),
-               no_clips: bool = typer.Option(False, "--no-clips", help="render no new clips (cached ones are shown)")):
-    """Collect every campaign under FOLDER into FOLDER/report.md and report.html, with clips of recorded trials."""
-    from waiter_cli.replay.report import report
-
-    path = report(folder, clips=not no_clips)
-    typer.echo(f"report: {path}")
-
-
 @app.command("validate")
 @guarded
 def validate_cmd(files: list[str] = typer.Argument(..., help="campaign, suite, scenario, world or map YAML "
@@ -386,7 +378,8 @@ def show_cmd(scenario: str = typer.Argument(..., help="scenario name or file (e.
     typer.echo(f"wrote {out}")
 
 
-from waiter_cli.replay.cli import replay_cmd  # noqa: E402  (waiter replay: its own module)
+from waiter_cli.replay.cli import replay_cmd, report_cmd  # noqa: E402  (the commands that render clips)
+app.command("report")(report_cmd)
 app.command("replay")(replay_cmd)
 
 

@@ -1,4 +1,5 @@
-"""``waiter replay FOLDER --trial N``: a recorded trial as an MP4 (registered by ``waiter_cli.cli``)."""
+"""The commands that render recorded trials (registered by ``waiter_cli.cli``): ``waiter replay
+FOLDER --trial N`` (a trial as an MP4) and ``waiter report DIR`` (the report, with clips)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,18 @@ from pathlib import Path
 from typing import Optional
 
 import typer
+
+from waiter_cli.cli_errors import guarded
+
+
+@guarded
+def report_cmd(folder: Path = typer.Argument(Path("results"), help="folder holding campaign result folders"),
+               no_clips: bool = typer.Option(False, "--no-clips", help="render no new clips (cached ones are shown)")):
+    """Collect every campaign under FOLDER into FOLDER/report.md and report.html, with clips of recorded trials."""
+    from waiter_cli.replay.report import report
+
+    path = report(folder, clips=not no_clips)
+    typer.echo(f"report: {path}")
 
 
 def replay_cmd(
