@@ -103,20 +103,23 @@ def _closed_on_the_handles(client, model: str):
 
 def test_the_pads_squeeze_the_tray_handle_with_the_commanded_force():
     """20 N commanded: each pad presses 20 N (+-10 %) on the handle, in the executor's steps
-    (the hold's solver iterations) and in steps at the client's 50 iterations (the carry's
-    navigator), where the force-limited finger motors squeezed only ~10 N."""
+    and in steps outside it (the carry's navigator), which the closed grippers keep at the
+    hold's solver iterations: at the client's 50 the force-limited finger motors squeezed
+    only ~10 N (checked here too). The release restores the client's 50."""
     import pybullet as p
 
+    from waiter_cli.sim.arm_exec import HOLD_SOLVER_ITERATIONS
     from waiter_cli.sim.client import open_client
 
+    iters = lambda c: p.getPhysicsEngineParameters(physicsClientId=c)["numSolverIterations"]  # noqa: E731
     for model in ("tray1", "tray2"):
         with open_client() as client:
             sim, ex = _closed_on_the_handles(client, model)
             assert all(all(ex.fingers_on_tray(s)) for s in ("right", "left")), model
             ex.wait(0.5, "hold")
             held = {s: ex.grip_force(s) for s in ("right", "left")}
-            assert p.getPhysicsEngineParameters(physicsClientId=client)["numSolverIterations"] == 50
-            sim.step(120)  # outside the executor: the client's 50 iterations
+            assert iters(client) == HOLD_SOLVER_ITERATIONS
+            sim.step(120)  # outside the executor, as a navigator steps
             carried = {s: ex.grip_force(s) for s in ("right", "left")}
             for side in ("right", "left"):
                 for f in (held[side], carried[side]):
@@ -124,8 +127,13 @@ def test_the_pads_squeeze_the_tray_handle_with_the_commanded_force():
                 pads = [sum(cp[9] for cp in p.getContactPoints(sim.robot.body, sim.tray_id, link, physicsClientId=client))
                         for link in ex.finger_links[side]]
                 assert min(pads) > 15.0, (model, side, pads)  # both pads press, not one
-            ex.grippers(False, 20.0, 0.5, "release")  # opened: no squeeze left
-            assert ex.grip["right"] == 0.0 and not ex.tray_contacts()
+            # the defect itself: at the client's 50 iterations the motors squeeze about half
+            p.setPhysicsEngineParameter(numSolverIterations=50, physicsClientId=client)
+            sim.step(120)
+            assert max(ex.grip_force(s) for s in ("right", "left")) < 16.0
+            p.setPhysicsEngineParameter(numSolverIterations=HOLD_SOLVER_ITERATIONS, physicsClientId=client)
+            ex.grippers(False, 20.0, 0.5, "release")  # opened: no squeeze left, the client's iterations back
+            assert iters(client) == 50 and not ex.tray_contacts()
 
 
 def test_a_place_whose_retreat_collides_is_refused_before_lowering_and_a_normal_one_runs():

@@ -20,21 +20,21 @@ run time (``prepare_grippers``), mechanical facts of the Cyton gripper and of it
   bar held by the other arm too it squeezed tray2 with ~3 N per side, and with the solver
   converged better (below) it held the jaws so rigidly that one finger never reached an
   off-centre bar (3 of 3 tray2 trials failed ``grasp``);
-* the grip: the fingers close on position motors (force limit ``force``, speed limit 0.05
-  m/s); once closed, the squeeze is an explicit joint force (``force`` on each finger, the
-  motors off) until they open again. A force-limited motor is a solver constraint: at the
-  client's 50 solver iterations (the carry's navigator steps) the motors of a closed gripper
-  converged to ~10 N of a commanded 20 N (pad normal forces 8-11 N per finger, measured on
-  tray1's tab; 19-21 N at 100-300 iterations); a joint force is exact at any iteration count,
-  so the pads squeeze the commanded force wherever the physics is stepped;
 * the rubber finger pads get torsional ("spinning") friction of a finite contact patch
   (mu x ~3 mm), without which a point-contact pinch cannot resist any torque about the
   closing axis;
-* while the tray is held (close .. release) the physics runs at ``HOLD_SOLVER_ITERATIONS``
-  (restored after every step, so stepping elsewhere, e.g. a navigator's, is unchanged):
-  tray2's bar is held 4 cm before its centre, so the fingers carry ~0.09 N m of gravity
-  torque about the closing axis, mostly on torsional friction (the loaded contact points of
-  the two fingers face each other), and at the client's 50 iterations the solver's residual
+* while the tray is held (close .. release) the physics runs at ``HOLD_SOLVER_ITERATIONS``,
+  in every step, the executor's and a navigator's or straight drive's in the carry alike
+  (set at the close, the client's own restored at the release). The grip force needs it: a
+  force-limited finger motor is a solver constraint, and at the client's 50 iterations the
+  motors of a closed gripper converged to ~10 N of a commanded 20 N (pad normal forces 8-12
+  N per finger on tray1's tab and tray2's bar; 19-21 N at 100-300 iterations), so the carry
+  squeezed half the commanded force (an explicit joint force instead, exact at any
+  iteration count, let tray1 slide out of the grippers in a Table 9 carry: the motor's
+  velocity constraint also damps the fingers). And tray2's bar is held 4 cm before its
+  centre, so the fingers carry ~0.09 N m of gravity torque about the closing axis, mostly
+  on torsional friction (the loaded contact points of the two fingers face each other),
+  and at the client's 50 iterations the solver's residual
   lets the tray turn in the closed fingers, unsaturated friction and all (measured 0.85 /
   0.45 / 0.19 deg/s at 50 / 100 / 300 iterations, same trial; grip force, contact
   stiffness, friction anchors and pad torsional friction x 2.7 changed it little).
@@ -97,8 +97,7 @@ class Executor:
                                  self.robot.links[f"{s}_arm_gripper_finger2_link"]) for s in SIDES}
         self.hold_iterations = 0
         self.holding = False       # between a close and the next open (grippers)
-        self.couple = False        # the finger linkage (prepare_grippers)
-        self.grip = {s: 0.0 for s in SIDES}  # squeeze (N per finger) applied as joint forces while closed
+        self._free_iterations = None  # the client's solver iterations while the grippers hold (restored at the open)
 
     def prepare_grippers(self, spinning_friction: float = 0.0045, couple: bool = True,
                          hold_iterations: int = HOLD_SOLVER_ITERATIONS) -> None:
@@ -112,26 +111,21 @@ class Executor:
         # the linkage is the gripper's mechanism, not the executor's: a SimWorld.pre_step hook,
         # so it acts in every step, the executor's and a navigator's or straight drive's in the
         # carry alike (one entry per robot)
-        # (the grip's joint forces too: ``gripper_forces``)
-        self.couple = bool(couple)
-        self.sim.pre_step["finger_linkage"] = self.gripper_forces
+        if couple:
+            self.sim.pre_step["finger_linkage"] = self.linkage_forces
+        else:
+            self.sim.pre_step.pop("finger_linkage", None)
 
-    def gripper_forces(self) -> None:
-        """The fingers' joint forces for the next step: the coupling's -k (q1 + q2) - c (q1' +
-        q2') on both fingers (the common mode), and while a gripper is closed its squeeze,
-        +grip on finger1 and -grip on finger2 (the closing mode)."""
+    def linkage_forces(self) -> None:
+        """The coupling's joint forces for the next step: -k (q1 + q2) - c (q1' + q2') on both
+        fingers (the common mode; the closing mode is the finger motors')."""
         b = self.robot.body
         for s in SIDES:
-            grip = self.grip[s]
-            if not (self.couple or grip):
-                continue
             f1, f2 = self.finger_links[s]
-            fc = 0.0
-            if self.couple:
-                (q1, v1, *_), (q2, v2, *_) = p.getJointStates(b, [f1, f2], physicsClientId=self.client)
-                fc = -LINKAGE_STIFFNESS * (q1 + q2) - LINKAGE_DAMPING * (v1 + v2)
-            for link, sign in ((f1, 1.0), (f2, -1.0)):
-                p.setJointMotorControl2(b, link, p.TORQUE_CONTROL, force=fc + sign * grip, physicsClientId=self.client)
+            (q1, v1, *_), (q2, v2, *_) = p.getJointStates(b, [f1, f2], physicsClientId=self.client)
+            fc = -LINKAGE_STIFFNESS * (q1 + q2) - LINKAGE_DAMPING * (v1 + v2)
+            for link in (f1, f2):
+                p.setJointMotorControl2(b, link, p.TORQUE_CONTROL, force=fc, physicsClientId=self.client)
 
     def use_table(self, name: str) -> None:
         """Count contacts with the table ``name`` (the one the tray is taken from or put on)."""
@@ -189,19 +183,19 @@ class Executor:
 
     # ------------------------------------------------------------------ grippers
     def grippers(self, close: bool, force: float, seconds: float, stage: str) -> None:
-        """Close (or open) both grippers on their motors (force limit ``force`` N) for
-        ``seconds``; a closed gripper then squeezes with ``force`` N per finger as a joint
-        force, its motors off (see the module's notes)."""
-        self.sim.pre_step.setdefault("finger_linkage", self.gripper_forces)
+        """Close (or open) both grippers with ``force`` N per finger for ``seconds``. From the
+        close to the next open the physics runs at ``hold_iterations`` in every step (whoever
+        steps), so the fingers squeeze the commanded force (see the module's notes)."""
         for s in SIDES:
-            self.grip[s] = 0.0
             (self.robot.close_gripper if close else self.robot.open_gripper)(s, force)
+        if close and self.hold_iterations and self._free_iterations is None:
+            self._free_iterations = p.getPhysicsEngineParameters(physicsClientId=self.client)["numSolverIterations"]
+            p.setPhysicsEngineParameter(numSolverIterations=self.hold_iterations, physicsClientId=self.client)
+        elif not close and self._free_iterations is not None:
+            p.setPhysicsEngineParameter(numSolverIterations=int(self._free_iterations), physicsClientId=self.client)
+            self._free_iterations = None
         self.holding = close
         self.wait(seconds, stage)
-        if close:
-            for s in SIDES:
-                self.robot.close_gripper(s, 0.0)  # the motors off: the squeeze is the joint force
-                self.grip[s] = float(force)
 
     def grip_force(self, side: str) -> float:
         """The squeeze of ``side``'s fingers on the tray (N): the mean of the two fingers'
