@@ -110,3 +110,22 @@ def test_own_configuration_and_interrupted_runs(tmp_path):
     mine = rows["pass: ran cafe_foo, none of the thesis's configurations"]
     assert mine[2] == "—" and mine[3] == "2/2 = 100 % [34, 100]" and mine[4] == "—"
     assert "pass, all trays" not in rows and rows["pass, Tray1"][3] == "not run"
+
+
+def test_fewer_trials_than_the_campaign_file_asks_is_partial_for_a_kind_without_configurations(tmp_path):
+    """`waiter run campaign perception --trials 2` (the file asks for 10): campaign.yaml records the
+    file's count beside the run's, outside the fingerprint (a resume with --trials 10 is accepted),
+    and the report calls the run partial."""
+    from waiter_cli.campaigns.loading import load_campaign
+    from waiter_cli.report.folders import load_campaign as load_folder
+
+    short, full = load_campaign("perception", trials=2), load_campaign("perception")
+    assert short.as_dict()["file_trials"] == full.campaign.trials == 10
+    assert "file_trials" not in full.as_dict()
+    assert short.fingerprint() == full.fingerprint()
+    d = tmp_path / "perception"
+    d.mkdir()
+    (d / "campaign.yaml").write_text(yaml.safe_dump(short.as_dict(), sort_keys=False))
+    rows = [_row(i, "", True, left_err_3d_mm=1.0, right_err_3d_mm=1.0) for i in range(2)]
+    write_outputs(d, short.as_dict(), rows, 2)
+    assert load_folder(d, tmp_path).partial == "partial (2 of 10 trials)"

@@ -142,7 +142,8 @@ def _build(path: Path, data: dict, lines: dict, trials: int | None = None, seed:
         raise UserError(f"{where}: {'.'.join(map(str, exc.loc))}: {exc}") from None
     except ValueError as exc:
         raise UserError(f"{path}: params: {exc}") from None
-    resolved = Resolved(path, campaign, scenario, world, params, loaded)
+    resolved = Resolved(path, campaign, scenario, world, params, loaded,
+                        file_trials=data.get("trials") if isinstance(data.get("trials"), int) else None)
     try:
         kind_files = kind.input_files(params, resolved)
     except ValueError as exc:

@@ -50,6 +50,9 @@ class Resolved:
     inputs: dict[str, str] = field(default_factory=dict)
     # a variant of a sweep: {"sweep": its name, "variant": the folder name, "values": {key: value}}
     variant: dict[str, Any] | None = None
+    # the trials the campaign file itself asks for, when --trials (or a suite) ran another count:
+    # the report calls a run with fewer "partial" (not fingerprinted: more trials change no row)
+    file_trials: int | None = None
 
     def all_scenarios(self) -> list[Scenario]:
         return [self.scenario] + [s for s, _ in self.scenarios.values()]
@@ -75,6 +78,8 @@ class Resolved:
         d["inputs"] = dict(sorted(self.inputs.items()))
         if self.variant is not None:
             d["sweep"] = self.variant
+        if self.file_trials is not None and self.file_trials != self.campaign.trials:
+            d["file_trials"] = self.file_trials
         return d
 
     def scenario_for(self, ref: str | dict) -> tuple[Scenario, World]:
@@ -90,6 +95,7 @@ class Resolved:
         tray and map files (trials count, timeout and description excluded)."""
         d = self.as_dict()
         d.pop("waiter_version")
+        d.pop("file_trials", None)
         for key in NOT_FINGERPRINTED:
             d["campaign"].pop(key, None)
         blob = json.dumps(d, sort_keys=True).encode()

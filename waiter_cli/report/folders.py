@@ -87,11 +87,12 @@ class Campaign:
     @property
     def full_trials(self) -> int | None:
         """The campaign's full trial count: the sum of its configurations' trials, else (no
-        configurations, or its own one running every trial) the trials planned (summary.json,
-        else campaign.yaml)."""
+        configurations, or its own one running every trial) the trials the campaign file asks for
+        (``file_trials`` in campaign.yaml, written when --trials or a suite ran another count),
+        else those planned (summary.json, else campaign.yaml)."""
         if self.configurations and max(self.configurations.values()) < EVERY_TRIAL:
             return sum(self.configurations.values())
-        planned = (self.summary or {}).get("trials", self.campaign.get("trials"))
+        planned = self.resolved.get("file_trials") or (self.summary or {}).get("trials", self.campaign.get("trials"))
         return int(planned) if isinstance(planned, (int, float)) else None
 
     @property
