@@ -46,7 +46,7 @@ def available(folder: str) -> list[str]:
     return sorted(names)
 
 
-ROBOTS = ("phoebe",)
+ROBOTS = ("phoebe", "phoebe_thesis")  # phoebe_thesis: the thesis's literal left chain (kinematics/thesis_robot.py)
 
 
 def load_world(ref: str, relative_to: Path | None = None) -> World:

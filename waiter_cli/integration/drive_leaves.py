@@ -167,6 +167,8 @@ class GoToTable(SkillLeaf):
             return Failure("reach", f"{table}'s surface ({world.surface_height(table):.3f} m) is not below the "
                            f"carried tray ({bottom:.3f} m); raising the tray for the carry is not built")
         belief = self.bb.base_belief
+        if t.p.tree.fixed_goal is not None:  # the thesis's GoToTable: a fixed goal, then open loop
+            return self._fixed(t, held, belief)
         clear = t.p.manipulation.stance.base_clearance_m  # the base as the pick's stance search checks it
         st = stances(world, table, (held.tray_in_base[0, 3], held.tray_in_base[1, 3]), t.p.carry.back_m,
                      belief[:2], t.p.carry.stance_margin_m,
@@ -193,3 +195,26 @@ class GoToTable(SkillLeaf):
         fail = fail or carry_failure(t)
         end_carry(t)
         return fail or f"at {table}"
+
+    def _fixed(self, t, held, belief):
+        """The thesis's tree (thesis_method.md step 7): navigate to ``tree.fixed_goal`` (world), then
+        ``fixed_dock_m`` straight ahead open loop at ``fixed_dock_speed``; the place target is where
+        the held tray then stands (the goal's heading, the tray's believed distance ahead)."""
+        tp = t.p.tree
+        gx, gy, gyaw = tp.fixed_goal
+        ahead = tp.fixed_dock_m + float(held.tray_in_base[0, 3])
+        self.bb.place_target = (gx + ahead * np.cos(gyaw), gy + ahead * np.sin(gyaw))
+        if t.carry is None:
+            start_carry(t)
+        est, fail = _navigate(self, (gx, gy, gyaw), belief, held=carried(t))
+        if fail is not None:
+            return fail
+        fail = carry_failure(t)
+        if fail is not None:
+            return fail
+        t.carry.skip = (t.p.place.table,)  # the tray goes over the table top now
+        belief, fail = _straight(self, est, held=carried(t), speed=tp.fixed_dock_speed, distance=tp.fixed_dock_m)
+        self.bb.base_belief = belief
+        fail = fail or carry_failure(t)
+        end_carry(t)
+        return fail or f"at {t.p.place.table} (fixed goal)"

@@ -21,6 +21,7 @@ x flips so the frame stays right-handed). ``mirror_pose`` implements exactly thi
 
 from __future__ import annotations
 
+import contextlib
 import functools
 
 from pathlib import Path
@@ -47,8 +48,23 @@ _S = np.diag([1.0, -1.0, 1.0, 1.0])  # base reflection y -> -y
 _M = np.diag([-1.0, 1.0, 1.0, 1.0])  # link-local x reflection
 
 
+_MODEL = ["phoebe"]  # the robot model of this process's trial (``use_model``)
+
+
 def urdf_path() -> Path:
-    return robot_models_dir() / "phoebe.urdf"
+    """``robot_models/<model>.urdf`` of the running trial's scenario (``robot.model``; default phoebe)."""
+    return robot_models_dir() / f"{_MODEL[0]}.urdf"
+
+
+@contextlib.contextmanager
+def use_model(name: str):
+    """Within the block the simulated robot, the planning scene and the arm models are
+    ``robot_models/<name>.urdf`` (e.g. ``phoebe_thesis``: the thesis's literal left chain)."""
+    old, _MODEL[0] = _MODEL[0], name
+    try:
+        yield
+    finally:
+        _MODEL[0] = old
 
 
 def mirror_right_to_left(q_right) -> np.ndarray:
@@ -151,7 +167,11 @@ class PhoebeKinematics:
         return pan, tilt
 
 
-@functools.cache
 def shared_kinematics() -> PhoebeKinematics:
-    """One Pinocchio model of the shipped URDF per process (loading it costs ~0.1 s)."""
-    return PhoebeKinematics()
+    """One Pinocchio model of the robot model's URDF per process (loading it costs ~0.1 s)."""
+    return _shared(str(urdf_path()))
+
+
+@functools.cache
+def _shared(path: str) -> PhoebeKinematics:
+    return PhoebeKinematics(path)

@@ -12,7 +12,6 @@
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -292,9 +291,9 @@ def manipulability(arm: ArmModel, q) -> float:
     return float(np.sqrt(max(0.0, np.linalg.det(J @ J.T))))
 
 
-@functools.cache
-def arm_model(side: str) -> ArmModel:
-    return ArmModel(side)
+def arm_model(side: str, _cache: dict = {}) -> ArmModel:  # noqa: B006 -- one per process and robot model (phoebe.use_model)
+    key = (side, str(urdf_path()))
+    return _cache[key] if key in _cache else _cache.setdefault(key, ArmModel(side))
 
 
 # ---------------------------------------------------------------- grasp targets

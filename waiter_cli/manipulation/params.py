@@ -28,7 +28,6 @@ from pydantic import Field
 from waiter_cli.config.base import Strict
 from waiter_cli.manipulation.planner import PLANNERS
 from waiter_cli.manipulation.servo import ServoParams
-from waiter_cli.manipulation.servo import ServoParams
 
 
 class PlannerParams(Strict):
@@ -219,6 +218,9 @@ class ManipulationParams(Strict):
         "waiter: the grasp search and checked sequence (pick.py); thesis: the thesis's code step by step "
         "(thesis_method.py)"))
     thesis: ThesisMethodParams = ThesisMethodParams()
+    robot_model: str | None = Field(None, description=(
+        "robot_models/<name>.urdf for the trial instead of the scenario's robot.model (the thesis profile: "
+        "phoebe_thesis, the thesis's unreflected left chain, kinematics/thesis_robot.py); none: the scenario's"))
 
     align: bool = Field(True, description="search a stance from the perceived handles and drive there before the pick")
     grasps: GraspParams = GraspParams()
@@ -234,7 +236,6 @@ class ManipulationParams(Strict):
     sequence: SequenceParams = SequenceParams()
     tolerances: Tolerances = Tolerances()
     servo: ServoParams = Field(default_factory=ServoParams, description="the pre-grasp look (manipulation/servo.py)")
-    servo: ServoParams = Field(default_factory=ServoParams, description="the pre-grasp look (manipulation/servo.py)")
     record_every: int = Field(6, ge=1, description="physics steps between tilt samples")
 
 
@@ -242,6 +243,7 @@ PROFILES: dict[str, dict[str, Any]] = {
     "default": {},
     "thesis": {
         "method": "thesis",  # the thesis's sequence step by step (thesis_method.md)
+        "robot_model": "phoebe_thesis",  # its left arm an unreflected copy of the right (thesis_method.md "The robot model")
         "align": False,
         "planning_scene": "table",
         "grasps": {"search": False, "min_joint_margin": 0.0, "ik_select": "first"},  # MoveIt checks the joint limits, no margin

@@ -34,6 +34,7 @@ from waiter_cli.manipulation.thesis_ik import cartesian_kdl, euler_sxyz, sample_
 from waiter_cli.sim.arm_exec import PeakProbe
 
 HOME = np.zeros(7)
+START_BOUNDS_RAD = 0.05  # MoveIt's default start_state_max_bounds_error (FixStartStateBounds)
 
 
 class ThesisPickPlace(PickPlace):
@@ -41,7 +42,16 @@ class ThesisPickPlace(PickPlace):
 
     # ----------------------------------------------------------------- helpers
     def _now(self):
-        return self.sim.robot.arm_positions("right"), self.sim.robot.arm_positions("left")
+        """The measured joints, as MoveIt's start state: a joint up to ``START_BOUNDS_RAD`` beyond its
+        limit (a position controller's overshoot) is put back on it (MoveIt's FixStartStateBounds
+        adapter, start_state_max_bounds_error 0.05 rad); further out it stays (the plan fails)."""
+        out = []
+        for side, arm in (("right", self.ar), ("left", self.al)):
+            q = np.asarray(self.sim.robot.arm_positions(side), float)
+            near = (q > arm.upper - 1e-9) & (q < arm.upper + START_BOUNDS_RAD) | \
+                   (q < arm.lower + 1e-9) & (q > arm.lower - START_BOUNDS_RAD)
+            out.append(np.where(near, np.clip(q, arm.lower, arm.upper), q))
+        return out[0], out[1]
 
     def _run(self, path14, stage, cartesian, probe=None):
         t0 = time.perf_counter()

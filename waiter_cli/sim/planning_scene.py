@@ -19,7 +19,7 @@ import math
 import numpy as np
 import pybullet as p
 
-from waiter_cli.kinematics.phoebe import ARM_JOINTS, DOWN_RIGHT, mirror_right_to_left
+from waiter_cli.kinematics.phoebe import ARM_JOINTS, DOWN_RIGHT, mirror_right_to_left, urdf_path
 from waiter_cli.paths import robot_models_dir
 from waiter_cli.sim.client import connect
 
@@ -39,7 +39,7 @@ class PlanningScene:
         self.margin = margin
         self.bodies = _build_static(self.client, world)
         self.obstacles = {n: self.bodies[n] for n in obstacles if n in self.bodies}
-        self.robot = p.loadURDF(str(robot_models_dir() / "phoebe.urdf"), [0.0, 0.0, 0.0], [0, 0, 0, 1],
+        self.robot = p.loadURDF(str(urdf_path()), [0.0, 0.0, 0.0], [0, 0, 0, 1],
                                 useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=self.client)
         self.set_base_pose(*base_pose)
         self.joint_index, self.link_name = {}, {-1: "base_footprint"}

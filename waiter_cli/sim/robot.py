@@ -16,8 +16,7 @@ from typing import ClassVar
 import numpy as np
 import pybullet as p
 
-from waiter_cli.kinematics.phoebe import ARM_JOINTS, DOWN_RIGHT, mirror_right_to_left
-from waiter_cli.paths import robot_models_dir
+from waiter_cli.kinematics.phoebe import ARM_JOINTS, DOWN_RIGHT, mirror_right_to_left, urdf_path
 from waiter_cli.sim.camera import pose_matrix
 from waiter_cli.sim.lidar import ROBOT_GROUP
 
@@ -92,7 +91,7 @@ class Phoebe:
         x, y, yaw = pose_xy_yaw
         if arm_q is None:
             arm_q = {"right": DOWN_RIGHT, "left": mirror_right_to_left(DOWN_RIGHT)}
-        urdf = robot_models_dir() / "phoebe.urdf"
+        urdf = urdf_path()  # the scenario's robot.model (kinematics.phoebe.use_model)
         if frozen_arms:
             from waiter_cli.sim.frozen import frozen_urdf
 

@@ -59,13 +59,16 @@ class Integration(CampaignKind):
         return {k: v for w in worlds.values() for k, v in map_files(params.map, w).items()}
 
     def run_trial(self, ctx: TrialContext) -> TrialResult:
+        from waiter_cli.kinematics.phoebe import use_model
         from waiter_cli.manipulation.planner import seed_ompl
 
         seeded = seed_ompl(ctx.stream_seed("planner"))
         p: IntegrationParams = ctx.params
         conf, _ = configuration_for(p.configurations, ctx.trial)
         t0, c0 = time.perf_counter(), time.process_time()
-        out = _trial(ctx, p, conf)
+        model = p.manipulation.robot_model or ctx.resolved.scenario_for(conf.scenario)[0].robot.model
+        with use_model(model):  # the robot model (the thesis profile: phoebe_thesis, the thesis's arms)
+            out = _trial(ctx, p, conf)
         out.metrics["ompl_seeded"] = int(seeded)
         out.metrics["trial_wall_s"] = round(time.perf_counter() - t0, 3)
         out.metrics["trial_cpu_s"] = round(time.process_time() - c0, 3)  # this process's CPU (a shared machine)

@@ -60,6 +60,7 @@ class Manipulation(CampaignKind):
 
     # ------------------------------------------------------------------- trial
     def run_trial(self, ctx: TrialContext) -> TrialResult:
+        from waiter_cli.kinematics.phoebe import use_model
         from waiter_cli.manipulation.planner import seed_ompl
 
         seeded = seed_ompl(ctx.stream_seed("planner"))
@@ -72,7 +73,8 @@ class Manipulation(CampaignKind):
 
             scen, world, sampled = sample_setup(p.workspace, scen, world, index, ctx.rng("workspace"))
         t0 = time.perf_counter()
-        out = self._trial(ctx, p, conf, scen, world)
+        with use_model(p.robot_model or scen.robot.model):  # the robot model (thesis profile: phoebe_thesis)
+            out = self._trial(ctx, p, conf, scen, world)
         _failure_kind(out)
         out.metrics["ompl_seeded"] = int(seeded)
         out.metrics["trial_wall_s"] = round(time.perf_counter() - t0, 3)
