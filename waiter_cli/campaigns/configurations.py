@@ -18,6 +18,7 @@ from typing import Any
 from pydantic import Field
 
 from waiter_cli.config.base import Strict
+from waiter_cli.config.campaign import EVERY_TRIAL
 
 
 class Configuration(Strict):
@@ -51,11 +52,6 @@ def with_overrides(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str,
     if "configurations" in overrides:
         merged["configurations"] = overrides["configurations"]
     return merged
-
-
-# the trial count of a campaign's own single configuration: more than any campaign runs, so
-# the index within it is the trial number (and --trials or the file's trials leave it alone)
-EVERY_TRIAL = 1_000_000
 
 
 def own_configurations(params: dict[str, Any], scenario_ref: str | dict[str, Any] | None, scenario_name: str,

@@ -107,6 +107,11 @@ def parse_expectations(items: Any, where: Callable[[int | None], str]) -> list[E
             raise UserError(f"{where(i)}: {exc}") from None
     return out
 
+# the trial count of a campaign's own single configuration (campaigns/configurations.py: a
+# campaign that lists none, on a scenario other than its kind's default): more than any campaign
+# runs, so the index within it is the trial number (--trials or the file's trials leave it alone)
+EVERY_TRIAL = 1_000_000
+
 
 class Campaign(Strict):
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$", description="also the results folder name")

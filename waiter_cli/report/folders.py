@@ -11,10 +11,9 @@ from pathlib import Path
 
 import yaml
 
+from waiter_cli.config.campaign import EVERY_TRIAL
+
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-# a configuration's trial count meaning "every trial" (campaigns/configurations.py: the one
-# configuration of a campaign that lists none, on a scenario other than its kind's default)
-EVERY_TRIAL = 1_000_000
 
 
 @dataclass
