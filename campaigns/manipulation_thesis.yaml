@@ -16,4 +16,4 @@ params:
     - name: Tray2
       scenario: {extends: cafe_thesis, name: cafe_thesis_tray2, tray: {model: tray2}}
       trials: 30
-  planner: {name: RRTConnect, time_limit: 3.0}
+  planner: {name: RRTConnect, time_limit: 10.0}  # set_planning_time(10) (thesis_method.md)

@@ -72,6 +72,8 @@ def manipulation_kind(stage: str, m: dict, obs: dict, stages_run=()) -> str:
         return "cartesian_path"
     if stage in ("ik", "planning") and "place" not in ran:
         return "other"  # the lift's joint-space plan (the thesis's method) found no path
+    if stage == "dropped" and m.get("grasp_fingers_r") == 0 and m.get("grasp_fingers_l") == 0:
+        return "other"  # closed on nothing: the handles were not in the grippers (nor hit on the way)
     if stage == "dropped":
         return "tray_dropped"
     if stage == "unequal_arms":

@@ -207,6 +207,9 @@ class ThesisMethodParams(Strict):
     settle_s: float = Field(0.0, ge=0, description=(
         "wait after each trajectory: none, the next starts once the controller reports the goal reached "
         "(goal tolerance 0.2 rad, phoebe_sim controllers; the next plan starts from the measured joints)"))
+    control_exact_perception: bool = Field(False, description=(
+        "NEGATIVE CONTROL ONLY (campaigns/manipulation_thesis_control.yaml): the approach depth from the true "
+        "right handle instead of the perceived one (scoring-side ground truth; never in a shipped profile)"))
     pick_reports_success: bool = Field(False, description=(
         "the integration tree's Pick answers success even where the pick failed (ManipulaitonServers.py; Table 9)"))
 

@@ -127,6 +127,8 @@ class ThesisPickPlace(PickPlace):
         # 3. open, approach right then left (depth from the right handle or the fixed depths)
         self.ex.grippers(False, seq.gripper_force, seq.open_s, "open")
         right = np.asarray(tp.hardcoded_right if tp.handles == "hardcoded" else handles_right, float)
+        if tp.control_exact_perception:  # the negative control only: the true handle, not the estimate
+            right = np.asarray(self.sim.handles_in_base()["right"], float)
         tx = float(right[0] - tp.pregrasp_point[0])
         lo, hi = tp.depth_range
         if lo <= tx <= hi:
@@ -144,6 +146,8 @@ class ThesisPickPlace(PickPlace):
         self.m["approach_hit_link"] = probe.max_link or ""
         # 4. close (no grasp check in the thesis's code)
         self.ex.grippers(True, seq.gripper_force, seq.close_s, "close")
+        for side in ("right", "left"):  # observed, not checked (the thesis's code lifts regardless)
+            self.m[f"grasp_fingers_{side[0]}"] = int(sum(self.ex.fingers_on_tray(side)))
         z0 = self.sim.tray_pose()[2, 3]
         # 5. lift: the right arm's end point mirrored, a joint-space plan of both
         q_r, q_l = self._mirrored_end(seq.lift_m, "lift")
