@@ -7,7 +7,7 @@ keeps the nominal URDF and reads its sensors. Magnitudes are 1-sigma Gaussians (
 fixed dead band) from datasheets and calibration studies; see docs/fidelity.md, "Calibration
 errors". ``scale`` (the block's) multiplies every source, each source's ``scale`` its own, and
 ``only`` keeps one source (the others drawn, then zeroed, so a source's values never depend on
-which others are on): ``sweep_error_budget`` varies ``only`` and ``scale``.
+which others are on): ``sweep_error_budget`` sweeps whole blocks ``{name, only, scale}``.
 
 Whether a campaign applies the block is its profile's (``params.errors``: on in ``default``,
 off in ``ideal`` and ``thesis``).
@@ -70,6 +70,7 @@ class GripperErrors(_Source):
 
 
 class ErrorBudget(Strict):
+    name: str = Field("", description="a label (a sweep variant's folder name)")
     scale: float = Field(1.0, ge=0, le=20, allow_inf_nan=False, description="factor on every source")
     only: Literal["camera_mount", "ptu", "arm_zero", "wheels", "lidar_mount", "gripper"] | None = Field(
         None, description="apply this source alone (the error budget sweep)")

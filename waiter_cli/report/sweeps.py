@@ -231,6 +231,11 @@ def sweep_blocks(sweep: SweepFolder) -> list[Block]:
         doc.append(Image(f"{rel}/{metrics_plot(sweep, metrics, plots / METRICS_PNG).name}", f"{sweep.name} metrics",
                          f"The key metrics of each variant of sweep {sweep.name} as box plots (median, quartiles, "
                          f"whiskers at 1.5 IQR)."))
+    from waiter_cli.report.error_budget import PNG, budget_plot
+
+    if (budget := budget_plot(sweep, plots / PNG)) is not None:  # issue 26: one line per error source
+        doc.append(Image(f"{rel}/{budget.name}", f"{sweep.name} error budget", f"Sweep {sweep.name}: the pass rate "
+                         "(Wilson 95 % band) and the mean error against each error source's scale, one line per source."))
     return doc
 
 

@@ -131,9 +131,10 @@ def apply(sim, cal: Calibration) -> Calibration:
     return cal
 
 
-def apply_trial_errors(ctx, sim, on: bool) -> dict[str, float]:
-    """A kind's one hook: with ``on`` (the profile's ``errors``), draw the scenario's errors from
-    the trial's ``calibration`` stream, apply them, and return the row's ``err_*`` columns."""
+def apply_trial_errors(ctx, sim, on: bool, budget=None) -> dict[str, float]:
+    """A kind's one hook: with ``on`` (the profile's ``errors``), draw the scenario's errors (or
+    ``budget``'s: a campaign's own block, e.g. a sweep's) from the trial's ``calibration`` stream,
+    apply them, and return the row's ``err_*`` columns."""
     if not on:
         return {}
-    return apply(sim, draw(sim.scenario.errors, ctx.rng("calibration"))).columns()
+    return apply(sim, draw(budget or sim.scenario.errors, ctx.rng("calibration"))).columns()

@@ -98,7 +98,7 @@ class Manipulation(CampaignKind):
         log = ArmLog()
         with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
             sim = build_world(client, scen, world, ctx.rng("placement"))
-            m.update(apply_trial_errors(ctx, sim, p.errors))
+            m.update(apply_trial_errors(ctx, sim, p.errors, p.error_budget))
             sim.stage = "perceive"  # for the recording (the pick's stages: the executor's)
             sensed = perceive(ctx, sim, scen.sensors.camera, pipe, p.ptu.pan, p.ptu.tilt, p.ptu_settle_s)
             actual = sim.handles_in_base()

@@ -10,6 +10,7 @@ from pydantic import Field
 from waiter_cli.campaigns.configurations import Configuration, check_worlds, with_overrides
 from waiter_cli.campaigns.manipulation.workspace import WorkspaceSampling
 from waiter_cli.campaigns.perception.params import LookAt, configuration_pipelines
+from waiter_cli.config.errors import ErrorBudget
 from waiter_cli.config.loader import deep_merge
 from waiter_cli.manipulation.params import PROFILES, ManipulationParams, profile_dict
 
@@ -29,6 +30,8 @@ class ManipulationCampaignParams(ManipulationParams):
     workspace: WorkspaceSampling | None = Field(None, description=(
         "the workspace study: per trial a tray placement, table height and robot start (see workspace.py)"))
     errors: bool = Field(True, description="apply the scenario's calibration errors (the profile's: off in ideal, thesis)")
+    error_budget: ErrorBudget | None = Field(None, description=(
+        "an errors: block used instead of every configuration scenario's (sweep_error_budget)"))
 
 
 def make_params(profile: str, overrides: dict[str, Any], load) -> ManipulationCampaignParams:
