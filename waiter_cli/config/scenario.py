@@ -13,6 +13,7 @@ from pydantic import Field, field_validator, model_serializer, model_validator
 
 from waiter_cli.config.base import Strict
 from waiter_cli.config.errors import ErrorBudget
+from waiter_cli.config.load import Cup, check_load
 from waiter_cli.config.world import WorldObject
 
 
@@ -52,12 +53,20 @@ class TraySetup(Strict):
     table_height: float | None = Field(None, gt=0.2, le=1.5, description=(
         "surface height (m) of the tray's table in this scenario instead of its table type's: a variant of the "
         "table for workspace studies (the robot's map has the same table)"))
+    load: list[Cup] = Field(default_factory=list, description="cups and glasses standing on the tray (config/load.py)")
+
+    @model_validator(mode="after")
+    def _load_fits(self):
+        check_load(self.load, self.model)
+        return self
 
     @model_serializer(mode="wrap")
     def _unset_height_left_out(self, handler):
         out = handler(self)
         if self.table_height is None and isinstance(out, dict):
             out.pop("table_height", None)  # scenarios without it dump (and fingerprint) as before
+        if not self.load and isinstance(out, dict):
+            out.pop("load", None)  # an empty tray dumps (and fingerprints) as before
         return out
 
 

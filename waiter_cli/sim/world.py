@@ -146,6 +146,7 @@ class SimWorld:
     post_step: dict = field(default_factory=dict)
     stage: str = ""   # what the trial is doing now (a pick stage), for recordings
     node: str = ""    # the behaviour tree's running leaf (integration), for recordings
+    load: list = field(default_factory=list)  # the tray's cups (config.load.Cup; bodies cup_0, cup_1, ...)
     calibration: object = None  # sim.calibration.Calibration: the true robot's errors (None: the URDF's)
 
     # ---------------------------------------------------------------- stepping
@@ -291,6 +292,10 @@ def build_world(client: int, scenario: Scenario, world: World, rng: np.random.Ge
                              _yaw_quat(tray_start[2]), physicsClientId=client)
         bodies["tray"] = tray_id
         sim.tray_id, sim.tray_model, sim.tray_start = tray_id, info, tray_start
+        if scenario.tray.load:  # cups on the tray (sim/cups.py), settled with the scene
+            from waiter_cli.sim.cups import add_cups
+
+            add_cups(sim)
     sim.names = {bid: name for name, bid in bodies.items()}
     sim.names[robot.body] = "robot"
     from waiter_cli.sim.recorder import active
