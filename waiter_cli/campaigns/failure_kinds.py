@@ -14,10 +14,12 @@ A kind is decided from what the simulator observed, never from the profile:
   is ``tray_dropped``) and how hard anything pressed on the table during the place.
 
 The thesis's kinds (``thesis/table6_manipulation.csv``, ``table9_integration.csv``) are free
-text; :func:`thesis_kind` maps each to the same words.
+text; ``thesis_kind`` (``waiter_cli.thesis.failure_kind``) maps each to the same words.
 """
 
 from __future__ import annotations
+
+from waiter_cli.thesis import failure_kind as thesis_kind  # the thesis's text as one of KINDS
 
 KINDS = ("handle_collision", "cartesian_path", "unequal_arms", "place_collision", "approach_planning",
          "place_failed", "tray_dropped", "reach", "other")
@@ -106,24 +108,6 @@ def integration_kind(leaf: str, skill_stage: str, m: dict, arm: dict, obs: dict,
         return "reach"
     if _on_floor(obs):
         return "tray_dropped"  # fell during the carry
-    return "other"
-
-
-_THESIS_WORDS = (
-    ("collision with tray handles", "handle_collision"), ("collision of the manipulator with tray handles",
-                                                          "handle_collision"),
-    ("cartesian path", "cartesian_path"), ("unequal movement", "unequal_arms"),
-    ("place stage: tray collided", "place_collision"), ("approach) motion planning", "approach_planning"),
-    ("place operation failed", "place_failed"),
-)
-
-
-def thesis_kind(text: str) -> str:
-    """The thesis's free-text failure kind as one of :data:`KINDS`."""
-    t = (text or "").lower()
-    for words, kind in _THESIS_WORDS:
-        if words in t:
-            return kind
     return "other"
 
 

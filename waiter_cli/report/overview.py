@@ -251,10 +251,14 @@ def thesis_failures_note() -> str:
 
 def overview(campaigns: list[Campaign]) -> Table:
     """The overview table over every thesis table, in table order."""
+    from waiter_cli.report.method_note import method_notes
+
     rows: list[list] = []
     used: list[str] = []
+    chosen_by: dict[int, list] = {}
     for spec in THESIS_TABLES:
         picks = [chosen(spec, campaigns, p) for p in spec.profiles]
+        chosen_by[spec.number] = list(zip(spec.profiles, picks))
         used += [f"`{c.rel.as_posix()}` ({c.profile}{', ' + c.partial if c.partial else ''})"
                  for c in picks if c is not None]
         for i, m in enumerate(spec.measures([c for c in picks if c is not None])):
@@ -269,7 +273,7 @@ def overview(campaigns: list[Campaign]) -> Table:
                     value = f"{value}; {c.partial}" if value else c.partial
                 cells += [value, verdict]
             rows.append(cells)
-    notes = NOTES + [thesis_failures_note(), f"Compared: {', '.join(used)}." if used else "No thesis table was run."]
+    notes = NOTES + [thesis_failures_note(), *method_notes(chosen_by), f"Compared: {', '.join(used)}." if used else "No thesis table was run."]
     return Table(["thesis table", "measure", "thesis", "waiter, default profile", "vs thesis",
                   "waiter, thesis profile", "vs thesis"], rows,
                  "Overview: waiter against the thesis, default profile (`default` / `safe`) and the thesis's "

@@ -30,3 +30,20 @@ def configurations(name: str) -> dict[str, dict]:
             count = r.get("failure_count")
             c["failures"].append((int(count) if count not in (None, "") else c["fail"], reason))
     return out
+
+
+# The thesis's failure kinds (free text in table6/table9) as waiter's ``failure_kind`` words
+# (waiter_cli.campaigns.failure_kinds.KINDS), by a phrase each contains.
+_KIND_PHRASES = (
+    ("collision with tray handles", "handle_collision"), ("collision of the manipulator with tray handles",
+                                                          "handle_collision"),
+    ("cartesian path", "cartesian_path"), ("unequal movement", "unequal_arms"),
+    ("place stage: tray collided", "place_collision"), ("approach) motion planning", "approach_planning"),
+    ("place operation failed", "place_failed"),
+)
+
+
+def failure_kind(text: str) -> str:
+    """The thesis's free-text failure kind as one word (``other`` if none matches)."""
+    t = (text or "").lower()
+    return next((kind for words, kind in _KIND_PHRASES if words in t), "other")
