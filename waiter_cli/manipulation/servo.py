@@ -105,8 +105,10 @@ def register(model: np.ndarray, cloud: np.ndarray, sp: ServoParams) -> Registrat
     from scipy.spatial import cKDTree
 
     tree = cKDTree(model)
-    d0, _ = tree.query(cloud, distance_upper_bound=sp.crop_m)
-    obs = cloud[np.isfinite(d0)]
+    lo, hi = model.min(axis=0) - sp.crop_m, model.max(axis=0) + sp.crop_m
+    near = cloud[np.all((cloud >= lo) & (cloud <= hi), axis=1)]  # the box around it first (cheap)
+    d0, _ = tree.query(near, distance_upper_bound=sp.crop_m)
+    obs = near[np.isfinite(d0)]
     t = np.zeros(3)
     n, rms = 0, float("nan")
     if len(obs) < sp.min_points:
@@ -124,16 +126,18 @@ def register(model: np.ndarray, cloud: np.ndarray, sp: ServoParams) -> Registrat
     return Registration(t, n, rms, ok)
 
 
-def _coarse(tree, obs: np.ndarray, sp: ServoParams, step: float = 0.004) -> np.ndarray:
-    """The translation on a ``step`` grid within ``max_correction_m`` that puts the most of
-    (a fixed subsample of) the points within ``step`` of the model: ICP's start, so an offset
-    larger than its gate is still caught."""
-    sub = obs[:: max(1, len(obs) // 400)]
-    g = np.arange(-sp.max_correction_m, sp.max_correction_m + 1e-9, step)
-    grid = np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3)
-    d, _ = tree.query((sub[None, :, :] - grid[:, None, :]).reshape(-1, 3), distance_upper_bound=step)
-    score = np.isfinite(d).reshape(len(grid), len(sub)).sum(axis=1)
-    return grid[int(np.argmax(score))]
+def _coarse(tree, obs: np.ndarray, sp: ServoParams) -> np.ndarray:
+    """The translation within ``max_correction_m`` that puts the most of a subsample of the
+    points near the model: a grid of 8 mm steps (points within 6 mm count), then one of 2 mm
+    around the best (within 3 mm); ICP's start, so an offset larger than its gate is caught."""
+    sub = obs[:: max(1, len(obs) // 150)]
+    best = np.zeros(3)
+    for half, step, near in ((sp.max_correction_m, 0.008, 0.006), (0.008, 0.002, 0.003)):
+        g = np.arange(-half, half + 1e-9, step)
+        grid = best + np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3)
+        d, _ = tree.query((sub[None, :, :] - grid[:, None, :]).reshape(-1, 3), distance_upper_bound=near)
+        best = grid[int(np.argmax(np.isfinite(d).reshape(len(grid), len(sub)).sum(axis=1)))]
+    return best
 
 
 def measure_offsets(sim, sp: ServoParams, q: dict, finger_q: dict, rng: np.random.Generator) -> dict:
@@ -152,9 +156,12 @@ def corrected_approach(run, q_r, q_l, path, delta_r, delta_l) -> np.ndarray:
     """``PickPlace``'s approach after the pre-grasp look: per arm a Cartesian line by
     ``delta - offset`` from where the arm is (``path`` unchanged for an arm whose gripper was
     not found, and entirely when neither was or a corrected line is not feasible). Records
-    ``servo_<side>_{dx,dy,dz}_mm``, ``servo_<side>_n`` and ``servo_applied`` in the row."""
+    ``servo_<side>_{dx,dy,dz}_mm``, ``servo_<side>_n``, ``servo_applied`` and ``servo_s`` in the row."""
     from waiter_cli.manipulation import kinematics as K
 
+    import time
+
+    t0 = time.perf_counter()
     sim, sp, mp = run.sim, run.p.servo, run.p.motion
     rng = np.random.default_rng(run.rng.bit_generator.seed_seq.spawn(1)[0])  # its own stream: no draw of run.rng
     q = {"right": sim.robot.arm_positions("right"), "left": sim.robot.arm_positions("left")}
@@ -164,6 +171,7 @@ def corrected_approach(run, q_r, q_l, path, delta_r, delta_l) -> np.ndarray:
             run.m[f"servo_{side}_d{a}_mm"] = round(1000 * float(v), 2)
         run.m[f"servo_{side}_n"] = r.n
     run.m["servo_applied"] = 0
+    run.m["servo_s"] = round(time.perf_counter() - t0, 4)
     if not any(r.ok for r in regs.values()):
         return path
     paths = []
