@@ -52,8 +52,10 @@ def main(argv: list[str]) -> int:
                 t0 = time.process_time()
                 r = kind.run_trial(TrialContext(i, 2026, res[g]))
                 cpu[g].append(time.process_time() - t0)
+                parts = " ".join(f"{k[:-2]} {r.metrics.get(k, 0):.2f}" for k in ("physics_s", "lidar_s", "dwa_s",
+                                                                                   "costmap_s", "people_s"))
                 print(f"trial {i} guests {g}: {r.status:4s} cpu {cpu[g][-1]:.2f} s  sim "
-                      f"{r.metrics.get('nav_time_s')} s")
+                      f"{r.metrics.get('nav_time_s')} s  ({parts}; wall s)")
     ratio = sum(cpu[guests]) / sum(cpu[0])
     print(f"CPU per trial: {sum(cpu[0]) / trials:.2f} s empty, {sum(cpu[guests]) / trials:.2f} s with {guests} "
           f"guests: ratio {ratio:.2f}")

@@ -49,7 +49,7 @@ import math
 import numpy as np
 import pybullet as p
 
-UPDATE_S = 0.05  # model update period (s of simulated time)
+UPDATE_S = 0.1  # model update period (s of simulated time; the LiDAR scans at 5 Hz)
 INTRUSION_M = 0.45  # personal space: time with a guest closer than this to the footprint is intrusion
 TAU, A, B, LAM = 0.5, 2.1, 0.3, 0.35
 A_ROBOT, B_ROBOT, LAM_ROBOT = 2.66, 0.79, 0.59
@@ -59,6 +59,7 @@ APPROACH_V = 0.05  # m/s: the robot drives towards a guest (its own velocity's c
 STUCK_M, STUCK_S = 0.3, 4.0  # a guest not 0.3 m nearer its waypoint for 4 s walks to the next one
 U0, R_OBST = 10.0, 0.2
 WAYPOINT_REACHED = 0.3
+FIELD_RES = 0.05  # m: the furniture's distance field the guests look up
 GUEST_RGBA = (0.85, 0.45, 0.2, 1.0)
 
 
@@ -116,8 +117,8 @@ def obstacle_distance(pts: np.ndarray, circles, rects, bounds) -> tuple[np.ndarr
 def polygon_distance(pts: np.ndarray, poly: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Distance from points ``(N, 2)`` to a convex polygon's outline (0 inside) and the unit
     vector from the polygon to each point."""
-    a, b = poly, np.roll(poly, -1, axis=0)
-    ab = b - a
+    a = poly
+    ab = np.concatenate([poly[1:], poly[:1]]) - a
     t = np.clip(((pts[:, None, :] - a[None]) * ab[None]).sum(-1) / (ab ** 2).sum(-1)[None], 0.0, 1.0)
     q = a[None] + t[..., None] * ab[None]
     dv = pts[:, None, :] - q
@@ -187,6 +188,7 @@ class GuestCrowd:
         self.sim, self.setup, self.client = sim, setup, sim.client
         self.outline = np.asarray(robot_outline, float)
         self.circles, self.rects, self.bounds = obstacles_of(sim.world)
+        self._field = self._obstacle_field()
         given = [(np.array([g.start.x, g.start.y]), np.array([[w.x, w.y] for w in g.route]), g.speed)
                  for g in setup.people]
         people = given + random_guests(setup, sim.world, rng, avoid)
@@ -221,6 +223,22 @@ class GuestCrowd:
         self.contact_with: list[str] = []
         sim.pre_step["guests"] = self._hook
 
+    def _obstacle_field(self, res: float = FIELD_RES):
+        """Distance and direction to the nearest furniture or wall at every ``res`` cell of the
+        interior, computed once (:func:`obstacle_distance` at the cell centres)."""
+        (x0, x1), (y0, y1) = self.bounds
+        xs, ys = np.arange(x0, x1 + res, res), np.arange(y0, y1 + res, res)
+        X, Y = np.meshgrid(xs, ys)
+        d, n = obstacle_distance(np.stack([X.ravel(), Y.ravel()], -1), self.circles, self.rects, self.bounds)
+        return (x0, y0, res, d.reshape(X.shape), n.reshape(X.shape + (2,)))
+
+    def obstacles_near(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Distance and unit vector from the nearest furniture or wall (looked up in the field)."""
+        x0, y0, res, d, n = self._field
+        c = np.clip(np.rint((pts[:, 0] - x0) / res).astype(int), 0, d.shape[1] - 1)
+        r = np.clip(np.rint((pts[:, 1] - y0) / res).astype(int), 0, d.shape[0] - 1)
+        return d[r, c], n[r, c]
+
     # ------------------------------------------------------------------ stepping
     def _hook(self) -> None:
         dt = p.getPhysicsEngineParameters(physicsClientId=self.client)["fixedTimeStep"]
@@ -236,9 +254,9 @@ class GuestCrowd:
         c, s = math.cos(pose[2]), math.sin(pose[2])
         return self.outline @ np.array([[c, s], [-s, c]]) + np.array(pose[:2])
 
-    def forces(self, robot_pose) -> tuple[np.ndarray, np.ndarray]:
-        """The social force (acceleration) on every guest, and each guest's centre distance to
-        the robot's footprint."""
+    def forces(self, d_r: np.ndarray, n_r: np.ndarray) -> np.ndarray:
+        """The social force (acceleration) on every guest; ``d_r``, ``n_r``: each guest's
+        centre distance to the robot's footprint and the unit vector from it."""
         r = self.setup.radius
         goals = np.array([route[k] for route, k in zip(self.routes, self.target)]).reshape(-1, 2)
         to_goal = goals - self.pos
@@ -265,24 +283,25 @@ class GuestCrowd:
             np.fill_diagonal(d, np.inf)
             n = dv / np.maximum(d, 1e-9)[..., None]
             f += repulsion(A * np.exp((2 * r - d) / B), n, LAM)
-        d_r, n_r = polygon_distance(self.pos, self._robot_outline_world(robot_pose))
         f += repulsion((A_ROBOT * np.exp((r - d_r) / B_ROBOT))[:, None], n_r[:, None, :], LAM_ROBOT)
-        d_o, n_o = obstacle_distance(self.pos, self.circles, self.rects, self.bounds)
+        d_o, n_o = self.obstacles_near(self.pos)
         f += (U0 / R_OBST * np.exp(-(d_o - r) / R_OBST))[:, None] * n_o
-        return f, d_r
+        return f
 
     def update(self, dt: float) -> None:
         """Advance the model by ``dt``, move the bodies, record what scoring needs."""
         if self.n == 0:
             return
         pose = self.robot_pose()
-        acc, _ = self.forces(pose)
+        outline = self._robot_outline_world(pose)
+        d_r, n_r = polygon_distance(self.pos, outline)
+        acc = self.forces(d_r, n_r)
         self.vel = self.vel + acc * dt
         speed = np.hypot(*self.vel.T)
         cap = 1.3 * self.v0
         self.vel *= np.minimum(1.0, cap / np.maximum(speed, 1e-9))[:, None]
-        self.vel = self._not_into_robot(self.vel, pose)
-        self.pos = self._kept_off_robot(self.pos, self._separated(self.pos + self.vel * dt), pose)
+        self.vel = self._not_into_robot(self.vel, d_r, n_r)
+        self.pos, d_now = self._kept_off_robot(self.pos, self._separated(self.pos + self.vel * dt), outline, d_r, n_r)
         for i in range(self.n):
             d = float(np.hypot(*(self.routes[i][self.target[i]] - self.pos[i])))
             if d < self._best[i] - STUCK_M:
@@ -296,7 +315,7 @@ class GuestCrowd:
         self.tracks.append(self.pos.copy())
         self.times.append(self.t)
         self.robot_track.append(pose)
-        clear = self.clearances(pose)
+        clear = d_now - self.setup.radius
         m = float(clear.min())
         self.min_clearance = min(self.min_clearance, m)
         prev = self.robot_track[-2]
@@ -309,31 +328,30 @@ class GuestCrowd:
             self.intrusion_s += dt
         self._count_contacts()
 
-    def _not_into_robot(self, vel: np.ndarray, pose) -> np.ndarray:
+    def _not_into_robot(self, vel: np.ndarray, d: np.ndarray, n: np.ndarray) -> np.ndarray:
         """A guest within ``YIELD_M`` of the robot does not walk further towards it (people
         slide past or stop rather than bump into a machine): the velocity component towards the
         footprint is removed. A robot that drives into a guest still touches them."""
-        d, n = polygon_distance(self.pos, self._robot_outline_world(pose))
         near = d - self.setup.radius < YIELD_M
         towards = np.minimum(0.0, (vel * n).sum(-1))  # negative: towards the robot
         return vel - np.where(near, towards, 0.0)[:, None] * n
 
-    def _kept_off_robot(self, old: np.ndarray, new: np.ndarray, pose) -> np.ndarray:
+    def _kept_off_robot(self, old, new, outline, d_old, n_old) -> tuple[np.ndarray, np.ndarray]:
         """No guest's own step takes it closer than ``YIELD_M`` to the robot (as it stands
         now): such a step slides along the footprint (its part towards it removed), or, if that
-        still closes in, is not taken. Only the robot's motion can then bring it closer."""
-        outline = self._robot_outline_world(pose)
+        still closes in, is not taken. Only the robot's motion can then bring it closer.
+        Returns the positions and their distances to the footprint."""
         r = self.setup.radius
-        d_old, n_old = polygon_distance(old, outline)
         d_new, _ = polygon_distance(new, outline)
         bad = (d_new - r < YIELD_M) & (d_new < d_old)
         if not bad.any():
-            return new
+            return new, d_new
         step = new - old
         slide = old + step - np.minimum(0.0, (step * n_old).sum(-1))[:, None] * n_old
         d_slide, _ = polygon_distance(slide, outline)
-        fixed = np.where(((d_slide - r >= YIELD_M) | (d_slide >= d_old))[:, None], slide, old)
-        return np.where(bad[:, None], fixed, new)
+        ok = (d_slide - r >= YIELD_M) | (d_slide >= d_old)
+        pos = np.where(bad[:, None], np.where(ok[:, None], slide, old), new)
+        return pos, np.where(bad, np.where(ok, d_slide, d_old), d_new)
 
     def _separated(self, pos: np.ndarray) -> np.ndarray:
         """Bodies do not pass through each other: overlapping guests are pushed apart
@@ -357,8 +375,9 @@ class GuestCrowd:
 
     def _count_contacts(self) -> None:
         robot = self.sim.robot.body
+        touching_now = {c[2] for c in p.getContactPoints(bodyA=robot, physicsClientId=self.client)}
         for i, b in enumerate(self.bodies):
-            touching = bool(p.getContactPoints(bodyA=b, bodyB=robot, physicsClientId=self.client))
+            touching = b in touching_now
             if touching and i not in self._touching:
                 self.contacts += 1
                 if f"guest_{i}" not in self.contact_with:
@@ -368,6 +387,6 @@ class GuestCrowd:
     def detach(self) -> None:
         self.sim.pre_step.pop("guests", None)
 
-    def track_array(self, every: int = 4) -> np.ndarray:
+    def track_array(self, every: int = 2) -> np.ndarray:
         """(T, n, 2) guest positions every ``every`` updates (for plots)."""
         return np.array(self.tracks[::every], dtype=np.float32).reshape(-1, self.n, 2)

@@ -52,8 +52,8 @@ def guest_metrics(crowd, res, goal_world) -> dict[str, Any]:
 
 def guest_tracks(crowd, frame) -> dict[str, np.ndarray]:
     """The guests' and the robot's true tracks in the map frame (every 0.2 s), for the plots."""
-    g = crowd.track_array(every=4)
+    g = crowd.track_array(every=2)
     T, n = g.shape[:2]
     gm = frame.points_to_map(g.reshape(-1, 2)).reshape(T, n, 2) if n else g
-    robot = frame.poses_to_map(np.asarray(crowd.robot_track[::4], dtype=float))
+    robot = frame.poses_to_map(np.asarray(crowd.robot_track[::2], dtype=float))
     return {"guest_tracks": gm.astype(np.float32), "robot_track": robot.astype(np.float32)}
