@@ -183,5 +183,24 @@ def corrected_approach(run, q_r, q_l, path, delta_r, delta_l) -> np.ndarray:
             return path
         paths.append(cr.path)
     run.m["servo_applied"] = 1
+    run.servo_offsets = {s: (r.offset if r.ok else np.zeros(3)) for s, r in regs.items()}
     run.mirrored = False  # each arm corrected on its own: the left no longer mirrors the right
     return run._both(paths[0], paths[1])
+
+
+def corrected_tray(run, T_tray: np.ndarray, handle_right, handle_left) -> np.ndarray:
+    """The perceived tray moved as the pre-grasp look moved its handles (each by minus its arm's
+    offset): translated with their midpoint and turned about z with the line between them, so
+    the planning scene's held tray (the place's checks) sits in the corrected grippers."""
+    off = getattr(run, "servo_offsets", None)
+    if not off:
+        return T_tray
+    a, b = np.asarray(handle_right, float), np.asarray(handle_left, float)
+    a2, b2 = a - off["right"], b - off["left"]
+    dyaw = np.arctan2(*(b2 - a2)[1::-1]) - np.arctan2(*(b - a)[1::-1])
+    c, s = np.cos(dyaw), np.sin(dyaw)
+    R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    T = np.array(T_tray, dtype=float)
+    T[:3, :3] = R @ T[:3, :3]
+    T[:3, 3] = R @ (T[:3, 3] - (a + b) / 2) + (a2 + b2) / 2
+    return T
