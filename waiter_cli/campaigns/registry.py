@@ -14,6 +14,7 @@ KINDS: dict[str, str] = {  # kind name -> the module holding its KIND (one line 
     "navigation_guests": "waiter_cli.campaigns.navigation.guests",
     "perception": "waiter_cli.campaigns.perception.kind",
     "selftest": "waiter_cli.campaigns.selftest.kind",
+    "serving": "waiter_cli.campaigns.serving.kind",
 }
 
 

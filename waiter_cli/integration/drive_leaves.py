@@ -94,6 +94,13 @@ class GoToTrayTable(SkillLeaf):
         return fail or f"at {table}"
 
 
+def carried(t: Trial) -> tuple[str, ...]:
+    """What the robot holds while carrying: the tray and the cups on it (``sim.load``)."""
+    from waiter_cli.sim.cups import cup_names
+
+    return ("tray", *cup_names(t.sim))
+
+
 def start_carry(t: Trial, skip=()) -> CarryMonitor:
     hx = abs(t.sim.tray_model.handles.plus_x[0])
     hy = t.p.carry.tray_half_width_m
@@ -144,7 +151,7 @@ class MoveBack(SkillLeaf):
         t = self.trial
         mb = t.p.move_back
         mon = start_carry(t, skip=(t.sim.scenario.tray.table,))
-        belief, fail = _straight(self, self.bb.base_belief, held=("tray",), speed=-mb.speed, seconds=mb.seconds)
+        belief, fail = _straight(self, self.bb.base_belief, held=carried(t), speed=-mb.speed, seconds=mb.seconds)
         mon.skip = ()
         self.bb.base_belief = belief
         return fail or carry_failure(t) or f"backed {mb.speed:.2f} m/s for {mb.seconds:.1f} s"
@@ -179,7 +186,7 @@ class GoToTable(SkillLeaf):
         self.bb.place_target = st[0].target
         if t.carry is None:
             start_carry(t)
-        est, fail = _navigate(self, st[0].pre, belief, held=("tray",))
+        est, fail = _navigate(self, st[0].pre, belief, held=carried(t))
         if fail is not None:
             return fail
         fail = carry_failure(t)
@@ -190,7 +197,7 @@ class GoToTable(SkillLeaf):
 
             self.bb.surface = perceive_surface(t, table, est, self.bb.picked, where=" from the pre-stance")
         t.carry.skip = (table,)  # the tray goes over the table top now
-        belief, fail = _straight(self, est, held=("tray",), speed=t.p.carry.dock_speed, distance=t.p.carry.back_m)
+        belief, fail = _straight(self, est, held=carried(t), speed=t.p.carry.dock_speed, distance=t.p.carry.back_m)
         self.bb.base_belief = belief
         fail = fail or carry_failure(t)
         end_carry(t)

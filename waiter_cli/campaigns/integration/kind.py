@@ -95,7 +95,10 @@ class Integration(CampaignKind):
         return integration_summary(rows)
 
 
-def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
+def _trial(ctx: TrialContext, p: IntegrationParams, conf, hooks=None) -> TrialResult:
+    """``hooks`` (the ``serving`` kind's): ``params(p, sim)`` -> the trial's params once the world
+    is built, ``start(trial)`` before the tree, ``tree(trial, conf, belief)`` -> the root (None:
+    Table 9's), ``finish(trial, out)`` on the result."""
     from waiter_cli.campaigns.failure_kinds import integration_kind, observe
     from waiter_cli.campaigns.navigation.maps import load_nav_map
     from waiter_cli.integration.drive_leaves import end_carry
@@ -116,13 +119,19 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
     with open_client(gui=ctx.gui, timestep=scen.physics.timestep) as client:
         sim = build_world(client, scen, world, ctx.rng("placement"))
         errs = apply_trial_errors(ctx, sim, p.errors)
-        scene = PlanningScene(world, obstacles=(scen.tray.table,))
+        if hooks is not None:
+            p = hooks.params(p, sim)
+        scene = PlanningScene(sim.world, obstacles=(scen.tray.table,))  # with the scenario's extra objects
         trial = Trial(ctx, p, conf, sim, scene, nav_map.grid, pipe, log=ArmLog(), map_frame=nav_map.frame,
                       map_surface=nav_map.surface)
         trial.metrics.update(errs)
         try:
             st = scen.robot.start  # where the robot believes it starts (no localisation before the first drive)
-            root = build(trial, conf.go_to_tray_table, (st.x, st.y, st.yaw))
+            if hooks is not None:
+                hooks.start(trial)
+            root = hooks.tree(trial, conf, (st.x, st.y, st.yaw)) if hooks is not None else None
+            if root is None:
+                root = build(trial, conf.go_to_tray_table, (st.x, st.y, st.yaw))
             res = run_tree(root)
             end_carry(trial)
             obs = observe(sim, scen.tray.table)  # for failure_kind only
@@ -135,7 +144,7 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf) -> TrialResult:
     stages = [str(s) for s in trial.log.monitor.stage]
     out.metrics["failure_kind"] = "" if out.status == "pass" else \
         integration_kind(out.failure_stage, out.metrics.get("skill_stage", ""), out.metrics, trial.log.metrics, obs, stages)
-    return out
+    return hooks.finish(trial, out) if hooks is not None else out
 
 
 def _result(ctx, p, conf, scen, trial, res, wall) -> TrialResult:
