@@ -61,9 +61,9 @@ class NavigationGuests(NavigationScenarios):
         return guests_tables(rows, resolved)
 
     def terminal_table(self, rows, resolved):
-        from waiter_cli.campaigns.navigation.guests_report import guests_configurations
+        from waiter_cli.campaigns.navigation.guests_report import guests_terminal
 
-        return [guests_configurations(rows, resolved)]
+        return [guests_terminal(rows, resolved)]
 
     def plots(self, rows, out_dir, resolved, artifacts_dir):
         from waiter_cli.campaigns.navigation.guests_report import guest_plots

@@ -61,6 +61,16 @@ def guests_configurations(rows: list[dict], resolved: dict) -> Table:
                  digits=[None] * 8 + [2, None, 3, 3, 1, 1, 1, 2])
 
 
+def guests_terminal(rows: list[dict], resolved: dict) -> Table:
+    """The per-configuration table, narrow enough for a terminal."""
+    body = [[name, c["trials"], c["pass"], c["collision"], c["timeout"], c["refused"], c["fail"], c["guest_contacts"],
+             num(c["min_guest_distance_m_median"]), num(c["intrusion_s_mean"]), num(c["stops_mean"])]
+            for name, c in guests_summary(rows).items()]
+    return Table(["configuration", "n", "pass", "coll", "t/o", "ref", "fail", "contacts", "min d", "intr s", "stops"],
+                 body, "Driving among guests (min d: median closest approach, m; intr s: mean time within 0.45 m):",
+                 ["l"] + ["r"] * 10, digits=[None] * 8 + [2, 1, 1])
+
+
 def guests_tables(rows: list[dict], resolved: dict) -> list[Block]:
     cols = ["trial", "configuration", "guests", "outcome", "status", "guest_contacts", "min_guest_distance_m",
             "intrusion_s", "stops", "waits", "nav_time_s", "path_length_m", "failure_stage", "failure_reason"]
@@ -69,6 +79,25 @@ def guests_tables(rows: list[dict], resolved: dict) -> list[Block]:
     trials = Table(cols, body, "Every trial:", ["r", "l"] + ["r"] * 11 + ["l"],
                    digits=[None] * 6 + [3, 1, None, None, 1, 2, None, None], fold=True)
     return [guests_configurations(rows, resolved), trials]
+
+
+def _furniture(resolved: dict) -> list[np.ndarray]:
+    """The walls and table tops of the campaign's world in the map frame (empty if unknown)."""
+    try:
+        from waiter_cli.campaigns.navigation.maps import load_nav_map
+        from waiter_cli.config.outlines import top_outline
+        from waiter_cli.config.resolve import load_world
+        from waiter_cli.config.world import Table as WorldTable
+
+        world = load_world(resolved["world"]["name"]) if "world" in resolved else load_world("cafe")
+        frame = load_nav_map(resolved.get("params", {}).get("map", ""), world).frame
+        (x0, x1), (y0, y1) = world.interior.x, world.interior.y
+        out = [frame.points_to_map(np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]]))]
+        out += [frame.points_to_map(top_outline(world, o.name).boundary()) for o in world.objects
+                if isinstance(o, WorldTable)]
+        return out
+    except Exception:  # a plot without furniture rather than none
+        return []
 
 
 def guest_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
@@ -90,10 +119,11 @@ def guest_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: 
     if not firsts:
         return written
     plt = pyplot()
+    outlines = _furniture(resolved)
     n = len(firsts)
     cols = min(n, 5)
     nrows = int(np.ceil(n / cols))
-    fig, axes = plt.subplots(nrows, cols, figsize=(3.2 * cols, 5.5 * nrows), squeeze=False)
+    fig, axes = plt.subplots(nrows, cols, figsize=(3.6 * cols, 2.0 * nrows + 0.6), squeeze=False)
     cmap = plt.get_cmap("tab10")
     for ax, (name, (r, a)) in zip(axes.ravel(), firsts.items()):
         g, rob = a["guest_tracks"], a["robot_track"]
@@ -106,8 +136,11 @@ def guest_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: 
         if r.get("goal_x") not in (None, ""):
             ax.plot(r["goal_x"], r["goal_y"], "r*", ms=8)
         ax.set_aspect("equal")
-        ax.set_title(f"{name}\ntrial {r['trial']}: {r.get('outcome', '')}, closest {num(r.get('min_guest_distance_m')) or 0:.2f} m",
-                     fontsize=7)
+        closest = num(r.get("min_guest_distance_m"))
+        ax.set_title(f"{name}\ntrial {r['trial']}: {r.get('outcome', '')}"
+                     + (f", closest {closest:.2f} m" if closest is not None else ""), fontsize=7)
+        for outline in outlines:
+            ax.plot(*outline.T, color="tab:brown", lw=0.6)
         ax.tick_params(labelsize=6)
     for ax in axes.ravel()[n:]:
         ax.axis("off")
