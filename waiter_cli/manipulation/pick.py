@@ -322,8 +322,8 @@ class PickPlace:
         less the target's rise ``dz``; the guarded overtravel's reach is the lowering path's
         own), the release there (the fingers open) and the retreat from it, each reachable
         along its Cartesian line (else ``cartesian_path``) and clear of the tables in the
-        planning scene, the release and the retreat of the tray at ``T_placed`` too (else
-        ``place_collision``), with the pick's sequence check's margins; raises Abort naming
+        planning scene (the pick's sequence check's margins), the release and the retreat
+        not touching the tray at ``T_placed`` either (else ``place_collision``); raises Abort naming
         the segment. Returns the joints (14) at the end of that lowering."""
         seq = self.p.sequence
         app_l = held.approach if held.approach_left is None else held.approach_left
@@ -336,14 +336,17 @@ class PickPlace:
 
     def _clear(self, path, T_tray, what: str, ignore=()) -> None:
         """``path`` (n x 14, the fingers open) collision-free in the planning scene at the
-        pick's margins, the tray (if the scene holds it) at ``T_tray`` (base frame; None:
-        where it is); else Abort("place_collision", ...) naming ``what`` and the pair."""
+        pick's margins to the tables, not touching the tray (if the scene holds it) at
+        ``T_tray`` (base frame; None: where it is); else Abort("place_collision", ...) naming
+        ``what`` and the pair."""
         sc = self.scene
         if T_tray is not None and self.p.planning_scene != "table":
             sc.set_tray(self.sim.tray_model.urdf, sc.base_to_world(T_tray))
         sc.set_fingers(-0.010)
-        relax = {n: -(1.0 - self.margin_share) * sc.margin for n in sc.obstacles if n != "tray"} \
-            if self.margin_share < 1.0 else None
+        relax = {n: -(1.0 - self.margin_share) * sc.margin for n in sc.obstacles if n != "tray"}
+        # the tray: contact only (no margin); the open fingers start around its handle, where
+        # the believed tray (the pick's perception, carried) is only as good as a few mm
+        relax["tray"] = -sc.margin
         ok, bad = path_valid(sc.checker("both", ignore=ignore, padding=relax), path, 0.02)
         if not ok:
             q = densify(path, 0.02)[bad]
