@@ -110,3 +110,26 @@ def test_the_pregrasp_look_measures_the_grippers_offset_as_the_truth_has_it():
         truth = seen - p_fk
     assert reg.ok and np.linalg.norm(truth) > 0.01
     assert np.linalg.norm(reg.offset - truth) < 0.004, (reg.offset, truth)
+
+
+def test_an_error_budget_sweep_draws_one_line_per_source(tmp_path):
+    """A sweep of whole errors: blocks (robot-free selftest rows) is drawn as the budget figure:
+    each source's line starts at the all-off variant, and the sweep's comparison shows it."""
+    from helpers import run, selftest_yaml
+
+    sweep = ("sweep:\n  scenario.errors:\n    - {name: none_x0, scale: 0}\n"
+             "    - {name: ptu_x1, only: ptu, scale: 1}\n    - {name: ptu_x4, only: ptu, scale: 4}\n"
+             "    - {name: wheels_x2, only: wheels, scale: 2}\n")
+    f = tmp_path / "budget.yaml"
+    f.write_text(selftest_yaml(1, name="budget", extra=sweep))
+    out = tmp_path / "res"
+    assert run(f, "--out", out, "--workers", "1").exit_code == 0  # its comparison.md is the report's section
+    png = out / "budget" / "plots" / "error_budget.png"
+    assert png.stat().st_size > 10_000 and "error_budget.png" in (out / "budget" / "comparison.md").read_text()
+    from waiter_cli.report.folders import find_campaigns
+    from waiter_cli.report.error_budget import budget_axis, points
+    from waiter_cli.report.sweeps import find_sweeps
+
+    (sw,), _ = find_sweeps(out, find_campaigns(out))
+    lines, _ = points(sw, budget_axis(sw))
+    assert {k: [p[0] for p in v] for k, v in lines.items()} == {"ptu": [0.0, 1.0, 4.0], "wheels": [0.0, 2.0]}

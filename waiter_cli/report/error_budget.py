@@ -37,7 +37,7 @@ def _error(c, metrics) -> list[float]:
 def points(sweep, key: str) -> tuple[dict, str]:
     """source -> sorted [(scale, passes, trials, mean error)], and the error's label."""
     metrics = next((ms for ms in ERROR_METRICS
-                    if any(finite(c.column(ms[0])) for _, c in sweep.variants)), ERROR_METRICS[0])
+                    if any(len(finite(c.column(ms[0]))) for _, c in sweep.variants)), ERROR_METRICS[0])
     zero, lines = None, {}
     for e, c in sweep.variants:
         block = (e.get("values") or {}).get(key) or {}
