@@ -108,6 +108,10 @@ def start_carry(t: Trial, skip=()) -> CarryMonitor:
     from .geometry import outline
     pts = outline(box, (0.0, 0.0, 0.0))
     t.carry = CarryMonitor(t.sim, pts, t0=t.clock, period_s=t.p.carry.sample_s, skip_clearance=skip).__enter__()
+    if t.p.carry.model == "frozen_arms":  # the arms only hold their posture until the place
+        from waiter_cli.sim.carry_model import to_carry_model
+
+        to_carry_model(t.sim)
     return t.carry
 
 
@@ -117,6 +121,9 @@ def end_carry(t: Trial) -> None:
     if mon is None:
         return
     mon.__exit__(None, None, None)
+    from waiter_cli.sim.carry_model import to_full_model
+
+    to_full_model(t.sim)  # the full robot again for the place (no-op if it carried in full)
     s = mon.s
     t.samples["t"] += s.t
     t.samples["tilt"] += s.tilt

@@ -69,6 +69,7 @@ class Phoebe:
     _T_com_base: np.ndarray = field(default_factory=lambda: np.eye(4))
     frozen_arm_q: dict[str, np.ndarray] | None = None   # the arms' values when loaded frozen
     calibration: object = None  # sim.calibration.Calibration: the true robot's errors (None: the URDF's)
+    gripper_cmd: dict = field(default_factory=dict)     # side -> (opening q, force) of the last set_gripper
     BRAKE_SPEED: ClassVar[float] = 0.05  # rad/s: below this a (0, 0) command brakes
     # PyBullet position motors settle with an offset ~ (joint accel. under load) dt^2 / kp;
     # kp = 1 keeps it below ~1 mrad for the light wrist/yaw joints (0.1 gives ~9 mrad)
@@ -78,7 +79,8 @@ class Phoebe:
     @classmethod
     def load(cls, client: int, pose_xy_yaw=(0.0, 0.0, 0.0), fixed_base: bool = False,
              arm_q: dict[str, np.ndarray] | None = None, z: float = 0.0,
-             limits: DriveLimits | None = None, frozen_arms: bool = False) -> "Phoebe":
+             limits: DriveLimits | None = None, frozen_arms: bool = False,
+             frozen_fingers: bool = True) -> "Phoebe":
         """Load the robot with base_footprint at (x, y, z) and heading yaw.
 
         ``arm_q`` maps side -> 7 joint values; by default the right arm is in the
@@ -86,7 +88,8 @@ class Phoebe:
         ``frozen_arms``: arms and fingers rigid at those values (see sim/frozen.py), for
         campaigns that never move them: their fixed links are merged, 6 links instead of
         32, about 8x cheaper physics steps than with moving arms. Link poses are still
-        answered for every URDF link name.
+        answered for every URDF link name. ``frozen_fingers=False`` (with ``frozen_arms``): the
+        fingers stay joints (the carry model, ``sim.carry_model``).
         """
         x, y, yaw = pose_xy_yaw
         if arm_q is None:
@@ -96,7 +99,8 @@ class Phoebe:
             from waiter_cli.sim.frozen import frozen_urdf
 
             values = {n: float(v) for side, q in arm_q.items() for n, v in zip(ARM_JOINTS[side], q)}
-            values.update({f: 0.0 for side in SIDES for f in finger_joints(side)})
+            if frozen_fingers:
+                values.update({f: 0.0 for side in SIDES for f in finger_joints(side)})
             urdf = frozen_urdf(values)  # fixed links merged (sim/frozen.py)
         body = p.loadURDF(
             str(urdf), [x, y, z],
@@ -188,6 +192,7 @@ class Phoebe:
                     reset: bool = False) -> None:
         """Finger1 -> q, finger2 -> -q (open -0.01, closed 0.0075); force in N."""
         f1, f2 = finger_joints(side)
+        self.gripper_cmd[side] = (opening_q, force)  # the last command (sim.carry_model re-issues it)
         if self.calibration is not None:
             opening_q = opening_q + self.calibration.finger[side]
         if reset:

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import copy
 import math
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import Field
 
@@ -75,6 +75,9 @@ class CarryParams(Strict):
                                   "carries the tray (its drive_timestep; 0: the scenario's step)")
     solver_iterations: int = Field(0, ge=0, description="PyBullet solver iterations while carrying "
                                    "(0: the client's 50)")
+    model: Literal["full", "frozen_arms"] = Field("full", description="the robot while carrying (MoveBack to "
+                                                  "GoToTable's end): full, or its arm joints fixed where they "
+                                                  "hold the tray, the fingers joints (sim.carry_model)")
 
 
 class PlaceParams(Strict):
