@@ -80,6 +80,7 @@ def budget_plot(sweep, path: Path) -> Path | None:
     a2.set_xlabel("scale (x realistic magnitude)")
     a2.set_ylabel(f"mean {label}", fontsize=8)
     a2.set_title(f"{sweep.name}: error", fontsize=9)
+    a2.set_yscale("symlog", linthresh=10.0)  # mm-scale errors beside a lost run
     for a in (a1, a2):
         a.grid(alpha=0.3)
         a.set_xticks([0, 1, 2, 4])
