@@ -247,11 +247,11 @@ PROFILES: dict[str, dict[str, Any]] = {
     "thesis": {
         "method": "thesis",  # the thesis's sequence step by step (thesis_method.md)
         "robot_model": "phoebe_thesis",  # its left arm an unreflected copy of the right (thesis_method.md "The robot model")
-        "align": False,
-        "planning_scene": "table",
+        "align": False,  # the robot where it was put, 0.57 m from the tray (thesis.txt ~850, ~884)
+        "planning_scene": "table",  # "No extra obstacle ... except the table" (thesis 5.3); its octomap is not built
         "grasps": {"search": False, "min_joint_margin": 0.0, "ik_select": "first"},  # MoveIt checks the joint limits, no margin
-        "mirror": "strict",
-        "follow_tray_yaw": False,
+        "mirror": "strict",  # the left arm always the joint mirror (get_dual_trajectory)
+        "follow_tray_yaw": False,  # the fixed orientation (goto_pre_grasp)
         # MoveIt: OMPL's default RRTConnect, set_planning_time(10), one attempt (thesis_method.md "Motion planning")
         "planner": {"name": "RRTConnect", "time_limit": 10.0, "attempts": 1, "tray_padding_m": 0.0, "table_padding_m": 0.0},
         # compute_cartesian_path(eef_step 0.01, jump_threshold 0.0): no jump check; execution by the
@@ -261,6 +261,8 @@ PROFILES: dict[str, dict[str, Any]] = {
         # lift +0.075, place -0.060 (released ~15 mm above the table); grip ~3 N: each finger a PID
         # position joint p 1000 (pid_gains.yaml), thesis_method.md "Controllers"
         "sequence": {"place_m": 0.060, "place_until_contact": False, "gripper_force": 3.0},
+        # unequal arm motion was judged by eye in the thesis; 5 deg of tray tilt: waiter's documented
+        # choice for the thesis profile (docs/fidelity.md, Table 6), the hit and drop tolerances waiter's
         "tolerances": {"tilt_deg": 5.0},
     },
 }
