@@ -56,7 +56,10 @@ def _navigate(leaf: SkillLeaf, goal, belief, held=()):
     if not held:
         t.driven += [(float(x), float(y), float("nan")) for x, y, _ in res.driven]
     fail = nav_failure(res)
-    return (None, fail) if fail is not None else (frame.to_world(res.estimate, "content"), None)
+    if fail is not None:  # where it believes it stopped, for a retry (the shift's)
+        t.lost_belief = frame.to_world(res.estimate, "content") if res.estimate is not None else None
+        return None, fail
+    return frame.to_world(res.estimate, "content"), None
 
 
 def _straight(leaf: SkillLeaf, belief, held=(), **kw):
@@ -195,6 +198,8 @@ class GoToTable(SkillLeaf):
             start_carry(t)
         est, fail = _navigate(self, st[0].pre, belief, held=carried(t))
         if fail is not None:
+            if t.lost_belief is not None:  # a retry starts where the navigator stopped
+                self.bb.base_belief = tuple(float(v) for v in t.lost_belief)
             return fail
         fail = carry_failure(t)
         if fail is not None:

@@ -44,6 +44,7 @@ class Trial:
     nav_events: list = field(default_factory=list)  # (trial time, leaf, what the navigator did)
     collisions: int = 0
     collided_with: list = field(default_factory=list)
+    lost_belief: Any = None  # where the navigator believed it stopped when a drive failed (a retry starts there)
 
     def phase(self, name: str, seconds: float) -> None:
         self.phases.append((name, round(self.clock, 3), round(self.clock + seconds, 3)))

@@ -80,11 +80,11 @@ class SetOrder(SkillLeaf):
         rec.sample0 = len(t.samples["t"])
         counter = t.sim.scenario.tray.table
         if rec.index > 0 and not on_table(t.sim, counter):
-            restock(t.sim, draw_jitter(t.ctx.rng("restock"), t.sim.scenario.tray.jitter), f"served{rec.index - 1}",
-                    TRAY_DROP)
             if self.hooks.spill is not None:
                 self.hooks.spill.detach()
             self.hooks.spill = None
+            restock(t.sim, draw_jitter(t.ctx.rng("restock"), t.sim.scenario.tray.jitter), f"served{rec.index - 1}",
+                    TRAY_DROP)
         if self.hooks.spill is None and t.sim.load:
             d = t.p.drinks
             self.hooks.spill = SpillMonitor(t.sim, zeta=d.zeta, period_s=d.sample_s).attach()
@@ -104,6 +104,8 @@ class Mark(SkillLeaf):
             self.rec.holding = True
         else:
             self.rec.holding, self.rec.delivered = False, True
+            if self.rec.spill is not None:  # served: the guest's from here
+                self.rec.spill.detach()
             s = self.trial.samples
             self.rec.carry_s = carry_time({k: v[self.rec.sample0:] for k, v in s.items()})
         return self.what

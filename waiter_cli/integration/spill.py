@@ -124,6 +124,7 @@ class SpillMonitor:
 
         self.sim, self.load = sim, list(sim.load)
         self.ids = cup_ids(sim)
+        self.tray_id = sim.tray_id  # the tray these cups stand on (a shift restocks the counter)
         self.com = [centre_of_mass_z(c) - c.height / 2 for c in self.load]
         self.model = SpillModel(self.load, zeta)
         self.tip_deg = np.array([math.degrees(math.atan2(c.radius, centre_of_mass_z(c))) for c in self.load])
@@ -153,7 +154,7 @@ class SpillMonitor:
         self.t += dt
         if self._v is None:
             self._v = vel
-            self.start_rel = tray_relative(sim.tray_pose(), pos)
+            self.start_rel = tray_relative(sim.body_pose(self.tray_id), pos)
             return
         a = (vel - self._v) / dt
         self._v = vel
@@ -167,7 +168,7 @@ class SpillMonitor:
     def _score(self, pos, rot, tilt) -> None:
         from waiter_cli.sim.cups import tray_relative
 
-        rel = tray_relative(self.sim.tray_pose(), pos)
+        rel = tray_relative(self.sim.body_pose(self.tray_id), pos)
         slide = np.linalg.norm(rel[:, :2] - self.start_rel[:, :2], axis=1)
         self.slide_max = np.maximum(self.slide_max, slide)
         self.tilt_max = np.maximum(self.tilt_max, tilt)
