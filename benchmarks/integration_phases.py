@@ -195,10 +195,7 @@ def main() -> None:
         print(f"{n or '(build)':<24} {nsim:7.1f} {ncpu:7.2f} {nsim / ncpu if ncpu else 0:7.2f} "
               + " ".join(f"{cs.get(c, 0.0):8.2f}" for c in CENTRES))
     print("calls: " + ", ".join(f"{c} {meter.calls[c]}" for c in CENTRES[:-1]))
-    from waiter_cli.manipulation.ik_memo import memo_stats
 
-    st = memo_stats()
-    print(f"IK memo (manipulation/ik_memo.py): {st['hits']} of {st['calls']} _solve calls answered from the memo")
     print(f"trial {a.trial}: {row['status']} {row.get('failure_stage', '')} {row.get('failure_reason', '')}; "
           f"sim_time_s {row.get('sim_time_s')} trial_cpu_s {cpu:.2f} (sim/cpu {float(row.get('sim_time_s') or 0) / cpu:.2f}); "
           f"tilt {row.get('carry_max_tilt_deg')} deg, slip {row.get('tray_slip_mm')} mm, "

@@ -48,6 +48,7 @@ import numpy as np
 
 from waiter_cli.kinematics.phoebe import DOWN_RIGHT, mirror_pose, mirror_right_to_left
 from waiter_cli.manipulation import kinematics as K
+from waiter_cli.manipulation.ik_draws import skip_ik
 from waiter_cli.manipulation.planner import densify, path_valid
 
 # |yaw|, |pitch|, |roll| (deg) a style allows around its nominal grasp
@@ -242,11 +243,14 @@ class SequenceChecker:
             rs = self.al.ik(T_l_pre, q_l_seed, None, restarts=0, saturate=margin)
             seeded = rs.q if rs.ok else None
         q_l = K.mirror_joints(q_r)
-        if not mirrored:
+        if not mirrored and seeded is not None:  # taken as it is: the restart IK's answer was unused
+            skip_ik(self.al, T_l_pre, self.rng, restarts=self.p.ik_restarts)  # its seeds drawn all the same
+            q_l = seeded
+        elif not mirrored:
             rl = self.al.ik(T_l_pre, q_l, self.rng, restarts=self.p.ik_restarts)
-            if not rl.ok and seeded is None:
+            if not rl.ok:
                 return fail(2, "ik", "no IK solution for the left pre-grasp pose (mirror invalid)")
-            q_l = seeded if seeded is not None else (self.al.center(rl.q, T_l_pre) if margin else rl.q)
+            q_l = self.al.center(rl.q, T_l_pre) if margin else rl.q
         hits = sc.collisions(q_r, q_l, padding=pad)
         if hits and margin and self.p.mirror != "strict":
             # the left arm collides (the world is not symmetric about the base: a table

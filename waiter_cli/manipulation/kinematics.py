@@ -18,7 +18,6 @@ import numpy as np
 import pinocchio as pin
 
 from waiter_cli.kinematics.phoebe import ARM_JOINTS, mirror_pose, mirror_right_to_left, urdf_path
-from waiter_cli.manipulation.ik_memo import memoised
 
 SIDES = ("right", "left")
 IK_STALL = 0.98  # _solve stops when 25 iterations cut the error by less than 2 %
@@ -113,8 +112,9 @@ class ArmModel:
         self.lower = np.array(self.model.lowerPositionLimit)
         self.upper = np.array(self.model.upperPositionLimit)
         self.frame_ids = {self.model.frames[i].name: i for i in range(len(self.model.frames))}
-        # the arm's reach bound: no configuration puts the ee farther from the first joint than the sum of the
-        # link lengths between the joints and on to the ee (triangle inequality): beyond it, out of reach
+        # the arm's reach bound: no configuration puts the ee farther from the first joint
+        # than the sum of the link lengths between the joints and on to the ee (triangle
+        # inequality), so a goal beyond it is out of reach without any iteration
         pin.framesForwardKinematics(self.model, self.data, pin.neutral(self.model))
         self.shoulder = np.array(self.data.oMi[1].translation)
         lengths = [np.linalg.norm(self.model.jointPlacements[j].translation) for j in range(2, self.model.njoints)]
@@ -155,9 +155,8 @@ class ArmModel:
             dq[free] = Jf.T @ np.linalg.solve(Jf @ Jf.T + damping ** 2 * np.eye(6), r)
         return np.where(free, dq, fixed)
 
-    @memoised  # a pure function of its arguments: repeated calls come from a memo (ik_memo.py)
     def _solve(self, T_goal: pin.SE3, q0, iters, damping, pos_tol, rot_tol, rot_weight, saturate: bool = False):
-        """DLS iterations from ``q0`` (joints clipped to their limits; ``saturate``: ``_saturated``)."""
+        """DLS iterations from ``q0`` (joints clipped to their limits; ``saturate``: see ``_saturated``)."""
         q = np.clip(np.asarray(q0, dtype=float), self.lower, self.upper)
         W = np.diag([1.0, 1.0, 1.0, rot_weight, rot_weight, rot_weight])
         last = np.inf
