@@ -74,11 +74,14 @@ def _swap(sim, frozen: bool, arm_q: dict | None) -> None:
     mark_robot(c, b)
     # motors as the executor left them: arms and PTU held where they are, the fingers' motors
     # with their last command (the squeeze; the linkage is the pre-step hook's joint forces)
-    cmd = dict(robot.gripper_cmd)
+    cmd, arm_cmd = dict(robot.gripper_cmd), dict(robot.arm_cmd)
     robot._braked = False
     robot.hold()
     for s, (q, force) in cmd.items():
         robot.set_gripper(s, q, force)
+    if not frozen:  # the arms' motors aim where the executor last commanded them (they sag below it)
+        for s, q in arm_cmd.items():
+            robot.set_arm_positions(s, q)
     if not braked:
         robot.set_wheel_velocities(*[states[n][1] for n in ("left_wheel_joint", "right_wheel_joint")])
     sim.names.pop(old, None)

@@ -70,6 +70,7 @@ class Phoebe:
     frozen_arm_q: dict[str, np.ndarray] | None = None   # the arms' values when loaded frozen
     calibration: object = None  # sim.calibration.Calibration: the true robot's errors (None: the URDF's)
     gripper_cmd: dict = field(default_factory=dict)     # side -> (opening q, force) of the last set_gripper
+    arm_cmd: dict = field(default_factory=dict)         # side -> the 7 values of the last set_arm_positions
     BRAKE_SPEED: ClassVar[float] = 0.05  # rad/s: below this a (0, 0) command brakes
     # PyBullet position motors settle with an offset ~ (joint accel. under load) dt^2 / kp;
     # kp = 1 keeps it below ~1 mrad for the light wrist/yaw joints (0.1 gives ~9 mrad)
@@ -176,6 +177,7 @@ class Phoebe:
         q7 = np.asarray(q7, dtype=float)
         if q7.shape != (7,):
             raise ValueError(f"expected 7 arm joint values, got shape {q7.shape}")
+        self.arm_cmd[side] = q7.copy()  # the last command (sim.carry_model re-issues it)
         if self.calibration is not None:  # the encoder's q -> the true joint
             q7 = q7 + self.calibration.arm_offset[side]
         if reset:
