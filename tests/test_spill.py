@@ -113,3 +113,28 @@ def test_bad_load_is_a_one_line_error(tmp_path, cup, needles):
     assert len(lines) == 1 and lines[0].startswith("error: ") and "s.yaml" in lines[0], res.output
     for n in needles:
         assert n in lines[0], (n, lines[0])
+
+
+def test_the_zvd_shaped_command_leaves_the_drink_still_where_the_raw_one_rings_it():
+    from waiter_cli.integration.shaper import zvd
+
+    cup = Cup(**FULL)
+    model = SpillModel([cup])
+    w, z = float(model.omega[0]), float(model.zeta[0])
+    imp = zvd(w, z)
+    assert sum(a for _, a in imp) == pytest.approx(1.0)
+    dt = 1 / 240
+    t = np.arange(0, 4.0, dt)
+    raw = np.clip(t / 0.5, 0, 1) * CARRY_SPEED  # 0.7 m/s^2 for 0.5 s, then cruise
+    shaped = sum(a * np.interp(t - d, t, raw, left=0.0) for d, a in imp)
+    residual = {}
+    for name, v in (("raw", raw), ("shaped", shaped)):
+        m = SpillModel([cup])
+        acc = np.gradient(v, dt)
+        angles = []
+        for a in acc:
+            m.step(np.array([[a, 0.0, 9.81]]), dt)
+            angles.append(m.angle_deg()[0])
+        residual[name] = max(angles[int(1.5 / dt):])  # after the ramp and the shaper's delay
+    assert residual["raw"] > 1.0
+    assert residual["shaped"] < 0.15 * residual["raw"], residual

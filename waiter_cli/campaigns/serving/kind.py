@@ -94,6 +94,7 @@ class Hooks:
         self.acc_limit = float("nan")
         self.spill = None     # the SpillMonitor of the tray being served
         self.orders = None    # the shift's per-order records (integration/shift.py), None: one delivery
+        self.shaper = None    # the carry's input shaper (integration/shaper.py)
 
     def params(self, p: ServingParams, sim) -> ServingParams:
         from waiter_cli.integration.spill import drink_limits
@@ -106,6 +107,14 @@ class Hooks:
 
         if trial.sim.load:
             self.spill = SpillMonitor(trial.sim, zeta=trial.p.drinks.zeta, period_s=trial.p.drinks.sample_s).attach()
+            d = trial.p.drinks
+            if d.limits and d.shaper == "zvd":  # the carry's commands shaped on the slowest cup's mode
+                from waiter_cli.integration.shaper import Shaper, zvd
+
+                m = self.spill.model
+                k = int(m.omega.argmin())
+                self.shaper = Shaper(trial.sim, zvd(float(m.omega[k]), float(m.zeta[k])),
+                                     lambda: trial.carry is not None).attach()
 
     def tree(self, trial, conf, belief):
         if not conf.orders:
@@ -122,6 +131,9 @@ class Hooks:
         m = out.metrics
         if self.spill is not None:
             self.spill.detach()
+        if self.shaper is not None:
+            self.shaper.detach()
+        m["shaped"] = int(self.shaper is not None)
         m["acc_limit"] = round(self.acc_limit, 3)
         if self.orders is None:  # one delivery: its cups, its carry
             m.update(self.spill.metrics() if self.spill is not None else dict(EMPTY_METRICS))

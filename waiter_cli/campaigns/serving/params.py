@@ -15,7 +15,7 @@
 from __future__ import annotations
 
 import copy
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import Field
 
@@ -38,6 +38,8 @@ class DrinkParams(Strict):
     safety: float = Field(0.4, gt=0, le=1.0, description="share of the quasi-static spill acceleration allowed")
     lever_m: float = Field(0.6, gt=0, description="the cups' distance from the base centre (angular limit)")
     zeta: float | None = Field(None, gt=0, lt=1, description="slosh damping ratio (None: Miles's viscous estimate)")
+    shaper: Literal["zvd", "off"] = Field("zvd", description="the carry's base commands shaped against the "
+                                          "cups' slosh mode (integration/shaper.py)")
     fail_on_spill: bool = Field(True, description="a spill or a tipped cup fails the delivery")
     sample_s: float = Field(0.05, gt=0, description="slosh samples for the artifacts (simulated s)")
 
@@ -60,7 +62,7 @@ DEFAULT_CONFIGURATIONS = [
 
 PROFILES: dict[str, dict[str, Any]] = {
     "default": copy.deepcopy(INTEGRATION_PROFILES["default"]),
-    "thesis": deep_merge(copy.deepcopy(INTEGRATION_PROFILES["thesis"]), {"drinks": {"limits": False}}),
+    "thesis": deep_merge(copy.deepcopy(INTEGRATION_PROFILES["thesis"]), {"drinks": {"limits": False, "shaper": "off"}}),
 }
 
 
