@@ -39,6 +39,9 @@ class ServoParams(Strict):
     rounds: int = Field(8, ge=1, le=50)
     min_points: int = Field(40, ge=3, description="fewer matched points: no correction for that arm")
     max_correction_m: float = Field(0.03, gt=0, description="a larger measured offset is not trusted (no correction)")
+    styles: tuple[str, ...] = Field(("tab",), description=(
+        "handle styles the look runs for: on tray2's bridge bar the registration locks onto the bar (dz +13..+24 mm in "
+        "all 10 Tray2 trials measured) and drove the wrist into the handle, so bridge handles are picked open loop"))
 
 
 GRIPPER_LINKS = ("wrist_roll_link", "gripper_finger1_link", "gripper_finger2_link")
@@ -163,6 +166,8 @@ def corrected_approach(run, q_r, q_l, path, delta_r, delta_l) -> np.ndarray:
 
     t0 = time.perf_counter()
     sim, sp, mp = run.sim, run.p.servo, run.p.motion
+    if sim.tray_model is None or sim.tray_model.handle_style not in sp.styles:
+        return path
     rng = np.random.default_rng(run.rng.bit_generator.seed_seq.spawn(1)[0])  # its own stream: no draw of run.rng
     q = {"right": sim.robot.arm_positions("right"), "left": sim.robot.arm_positions("left")}
     regs = measure_offsets(sim, sp, q, {s: sim.robot.gripper_position(s) for s in q}, rng)
