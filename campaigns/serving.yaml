@@ -11,6 +11,7 @@ scenario: serving
 trials: 30
 seed: 2026
 profile: default
+trial_timeout_s: 3600       # a shift trial is three Table 9 trials (~160 s CPU; far more wall on a loaded machine)
 keep_artifacts: 30          # every trial's bt.json and slosh samples
 params:
   configurations:
