@@ -93,7 +93,7 @@ def test_every_kind_and_profile_resolves_to_a_recorded_fingerprinted_campaign(tm
 
 def test_an_unknown_profile_is_refused_naming_the_known_ones(tmp_path):
     path = _campaign_file(tmp_path, "perception", "fancy")
-    with pytest.raises(UserError, match=r"unknown profile 'fancy' .*known: thesis, default"):
+    with pytest.raises(UserError, match=r"unknown profile 'fancy' .*known: thesis, ideal, default"):
         load_campaign(str(path))
 
 
