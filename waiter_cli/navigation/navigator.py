@@ -42,11 +42,9 @@ One control cycle (``controller_hz``, 10 Hz):
    settled the pose is refined on a fresh scan and, if the yaw is still off by more than the
    tolerance, it aligns again (up to ``final_checks`` times).
 
-The physics settings are the navigator's only while it drives (``driving``, entered by
-``go_to`` and ``stop``): :class:`waiter_cli.sim.settings.PhysicsSettings` saves the client's
-fixed time step and solver iterations and restores them when ``go_to`` returns or raises; the
-robot's drive limits are restored too (the PTU stays where navigation pointed it). The
-navigator calls PyBullet only through ``waiter_cli.sim``.
+The physics settings and drive limits are the navigator's only while it drives (``driving``:
+``go_to``, ``stop``; :class:`waiter_cli.sim.settings.PhysicsSettings` restores them after it,
+the PTU stays where navigation pointed it). PyBullet is called only through ``waiter_cli.sim``.
 
 Speed: ``solver_iterations`` (10) lowers PyBullet's solver work while driving, contacts are
 polled every ``contact_check_s`` and the wheel motors are only re-commanded when the
