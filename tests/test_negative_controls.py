@@ -88,8 +88,8 @@ kind: perception
 scenario: {{extends: cafe, {SMALL}, tray: {{jitter: {{xy: 0.02, yaw_deg: 4.0}}}}}}
 trials: 1
 seed: 3
-profile: default
-""")
+profile: ideal
+""")  # the perfect robot, so the handle error below is the pipeline's (calibration errors add 5-15 mm)
     assert blocked["reads"] == []
     assert row["status"] == "pass", row
     assert np.isfinite(row["left_actual_x"]) and row["left_err_3d_mm"] < 5.0  # scored after perception

@@ -39,7 +39,8 @@ def one_row(path, trial=0):
 
 
 def test_campaign_writes_table5_rows_and_plots(tmp_path, write_yaml):
-    f = write_yaml("pc.yaml", campaign_text(trials=2))
+    # the perfect robot (``ideal``): the pipeline's own accuracy; calibration errors add 5-15 mm (docs/fidelity.md)
+    f = write_yaml("pc.yaml", campaign_text(trials=2, profile="ideal"))
     res = CliRunner().invoke(app, ["run", "campaign", str(f), "--out", str(tmp_path / "out"), "--workers", "2"])
     assert res.exit_code == 0, res.output
     d = tmp_path / "out" / "pc"
@@ -73,9 +74,9 @@ def test_pipeline_follows_the_tray_not_ground_truth(tmp_path, write_yaml):
     world = yaml.safe_load(open(REPO_ROOT / "scenarios/worlds/cafe.yaml"))
     world["table_types"]["small"]["height"] = 0.687
     wpath = write_yaml("cafe_high.yaml", yaml.safe_dump(world))
-    base = one_row(write_yaml("a.yaml", campaign_text(trials=1)))
+    base = one_row(write_yaml("a.yaml", campaign_text(trials=1, profile="ideal")))  # the perfect robot
     extra = f"  world: {wpath}\n  tray: {{pose: {{x: 2.03, y: 5.93, yaw: 0.09}}}}"
-    moved = one_row(write_yaml("b.yaml", campaign_text(extra, trials=1)))
+    moved = one_row(write_yaml("b.yaml", campaign_text(extra, trials=1, profile="ideal")))
     assert moved["status"] == "pass", moved
     for side in ("left", "right"):
         assert moved[f"{side}_actual_z"] - base[f"{side}_actual_z"] == pytest.approx(0.05, abs=0.002)

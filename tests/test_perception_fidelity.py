@@ -51,7 +51,7 @@ scenario:
   tray: {model: tray2, jitter: {xy: 0.03, yaw_deg: 15.0}}
 trials: 6
 seed: 7100
-profile: default
+profile: ideal
 params: {}
 """
 
