@@ -50,6 +50,13 @@ def run_pair(resolved, trial: int, sets: list[str]) -> tuple[dict, dict]:
 
     def set_node(self, value):
         self.__dict__["_node"] = value
+        if value == "PlaceTray" and "at_place" not in state:  # where the carry ended (diagnostics)
+            import numpy as np
+
+            T_b, T_t = self.base_matrix(), self.tray_pose()
+            rel = np.linalg.inv(T_b) @ T_t
+            state["at_place"] = {"base_xy_mm": [round(1000 * v, 1) for v in T_b[:2, 3]],
+                                 "tray_in_base_mm": [round(1000 * v, 1) for v in rel[:3, 3]]}
         if value == "MoveBack" and state["c0"] is None:
             state["c0"] = time.process_time()
             pid = os.fork()
@@ -68,6 +75,7 @@ def run_pair(resolved, trial: int, sets: list[str]) -> tuple[dict, dict]:
             result = kind.run_trial(TrialContext(trial, resolved.campaign.seed, resolved))
         row = make_row(trial, resolved.campaign.seed, result, 0.0)
         row["carry_cpu_s"] = time.process_time() - (state["c0"] or 0.0)
+        row.update(state.get("at_place", {}))
     except Exception as exc:  # noqa: BLE001 -- the pair's failure is reported, not fatal
         row = {"trial": trial, "status": "error", "failure_reason": repr(exc)}
     finally:
@@ -116,6 +124,11 @@ def main() -> None:
             cells.append(f"{r.get('status', ''):<5} {_f(r, 'carry_max_tilt_deg'):6.2f} {_f(r, 'tray_slip_mm'):6.2f} "
                          f"{_f(r, 'place_error_mm'):6.1f} {_f(r, 'carry_cpu_s'):6.1f}")
         print(f"{i:>5} {str(ref.get('configuration', ''))[:13]:<13} | {cells[0]} | {cells[1]}", flush=True)
+        for tag, r in (("ref", ref), ("new", new)):
+            if "base_xy_mm" in r:
+                print(f"      {tag} at PlaceTray: base xy {r['base_xy_mm']} mm, tray in base {r['tray_in_base_mm']} mm")
+            if r.get("status") != "pass":
+                print(f"      {tag}: {r.get('failure_stage', '')} {str(r.get('failure_reason', ''))[:150]}")
     ok = True
     for k, floor in METRICS:
         x = [v for v in (_f(r, k) for r, _ in pairs) if not math.isnan(v)]

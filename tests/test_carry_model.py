@@ -57,3 +57,18 @@ def test_the_hand_overs_keep_every_link_pose_and_velocity(moving):
     _same(mid, link_states(sim), pos=1e-6, vel=1e-6)
     sim.step(24)  # and it drives on
     assert sim.robot.base_pose()[0] != pytest.approx(before["base_footprint"][0][0, 3], abs=1e-3)
+
+
+def test_a_recording_keeps_the_full_models_joints_through_the_hand_overs():
+    from waiter_cli.sim.recorder import recording
+
+    scen, world = load_scenario("cafe", HERE / "x")
+    with recording(True) as rec, open_client(timestep=scen.physics.timestep) as client:
+        sim = build_world(client, scen, world, np.random.default_rng(0))
+        width = len(rec.q[-1])
+        to_carry_model(sim)
+        sim.step(48)
+        to_full_model(sim)
+        sim.step(48)
+    assert {len(q) for q in rec.q} == {width}
+    assert sim.robot.body in rec.bodies

@@ -47,6 +47,7 @@ def _swap(sim, frozen: bool, arm_q: dict | None) -> None:
     if arm_q is None:  # the actual arm joints (not the encoder's), into the frozen model
         arm_q = {s: np.array([states[n][0] for n in ARM_JOINTS[s]]) for s in SIDES}
     braked = robot.braked
+    old_names = {j: n for n, j in robot.joints.items()}  # joint index -> name of the body going away
     dyn = {n: p.getDynamicsInfo(old, robot.links[n], physicsClientId=c)[7] for side in SIDES
            for n in (f"{side}_arm_gripper_finger1_link", f"{side}_arm_gripper_finger2_link")}  # spinning friction
     p.removeBody(old, physicsClientId=c)
@@ -93,16 +94,15 @@ def _swap(sim, frozen: bool, arm_q: dict | None) -> None:
                            for s in SIDES}
     rec = getattr(sim.post_step.get("recorder"), "__self__", None)
     if rec is not None:
-        _rebind_recorder(rec, old, robot, arm_q if frozen else {})
+        _rebind_recorder(rec, old, old_names, robot, arm_q if frozen else {})
 
 
-def _rebind_recorder(rec, old: int, robot, arm_q: dict) -> None:
+def _rebind_recorder(rec, old: int, old_names: dict, robot, arm_q: dict) -> None:
     """The recorder samples the robot's joints by index (the full model's movable joints): in the
     carry model the arm joints are constant, so it reads them by name from the robot."""
     rec.bodies = [robot.body if x == old else x for x in rec.bodies]
     if not hasattr(rec, "joint_names"):
-        c = robot.client
-        rec.joint_names = [p.getJointInfo(rec.robot, j, physicsClientId=c)[1].decode() for j in rec.joints]
+        rec.joint_names = [old_names[j] for j in rec.joints]
     rec.robot = robot.body
     frozen = {n: float(v) for s, q in arm_q.items() for n, v in zip(_arm_names(s), q)}
     rec.frozen = frozen

@@ -75,9 +75,10 @@ class CarryParams(Strict):
                                   "carries the tray (its drive_timestep; 0: the scenario's step)")
     solver_iterations: int = Field(0, ge=0, description="PyBullet solver iterations while carrying "
                                    "(0: the client's 50)")
-    model: Literal["full", "frozen_arms"] = Field("full", description="the robot while carrying (MoveBack to "
-                                                  "GoToTable's end): full, or its arm joints fixed where they "
-                                                  "hold the tray, the fingers joints (sim.carry_model)")
+    model: Literal["full", "frozen_arms"] = Field("frozen_arms", description="the robot while carrying (MoveBack "
+                                                  "to GoToTable's end): its arm joints fixed where they hold the "
+                                                  "tray, the fingers joints (sim.carry_model; ~2x cheaper steps, "
+                                                  "docs/fidelity.md 'Carry fidelity'), or full")
 
 
 class PlaceParams(Strict):
