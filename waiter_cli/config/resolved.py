@@ -93,10 +93,13 @@ class Resolved:
         """Hash of everything that decides the trials' rows: the resolved campaign, its
         scenarios and worlds, the tray catalogue entries and the contents of the robot model,
         tray and map files (trials count, timeout and description excluded)."""
-        d = self.as_dict()
-        d.pop("waiter_version")
-        d.pop("file_trials", None)
-        for key in NOT_FINGERPRINTED:
-            d["campaign"].pop(key, None)
-        blob = json.dumps(d, sort_keys=True).encode()
-        return hashlib.sha256(blob).hexdigest()[:16]
+        return fingerprint_of(self.as_dict())
+
+
+def fingerprint_of(resolved: dict) -> str:
+    """The fingerprint of a resolved campaign as :meth:`Resolved.as_dict` gives it (or as a
+    results folder's campaign.yaml holds it): everything but the waiter version, the campaign
+    file's own trial count and the campaign fields in ``NOT_FINGERPRINTED``."""
+    d = {k: v for k, v in resolved.items() if k not in ("waiter_version", "file_trials")}
+    d["campaign"] = {k: v for k, v in d["campaign"].items() if k not in NOT_FINGERPRINTED}
+    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]

@@ -80,21 +80,14 @@ def check_folder(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
 
 
 def folder_fingerprint(out_dir: Path) -> str | None:
-    """The fingerprint of the campaign in ``out_dir/campaign.yaml`` (as ``Resolved.fingerprint``
-    computes it), or None if there is no readable campaign.yaml."""
-    import hashlib
-    import json
-
-    from waiter_cli.config.resolved import NOT_FINGERPRINTED
+    """The fingerprint of the campaign in ``out_dir/campaign.yaml`` (``config.resolved.fingerprint_of``),
+    or None if there is no readable campaign.yaml."""
+    from waiter_cli.config.resolved import fingerprint_of
 
     try:
-        d = yaml.safe_load((out_dir / "campaign.yaml").read_text())
-        d.pop("waiter_version", None)
-        for key in NOT_FINGERPRINTED:
-            d["campaign"].pop(key, None)
+        return fingerprint_of(yaml.safe_load((out_dir / "campaign.yaml").read_text()))
     except (OSError, yaml.YAMLError, AttributeError, KeyError, TypeError):
         return None
-    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def _repairable(out_dir: Path, resolved: Resolved, problem: str) -> None:
