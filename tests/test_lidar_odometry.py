@@ -85,7 +85,7 @@ def test_navigator_obstacle_layer_skips_nan_beams():
     layer.obstacles[20, 30] = layer.obstacles[30, 20] = True  # 0.5 m east and north of the sensor
     nav = SimpleNamespace(p=SimpleNamespace(raytrace_range=3.0, obstacle_range=2.5), lidar_layer=layer,
                           lidar=SimpleNamespace(angles=np.array([0.0, np.pi / 2])), range_max=10.0,
-                          scan=np.array([np.nan, np.inf]))
+                          scan=np.array([np.nan, np.inf]), tracker=None)  # no people tracked
     SensingMixin._lidar_update(nav, (1.025, 1.025, 0.0))
     assert layer.obstacles[20, 30]  # behind a NaN beam: kept
     assert not layer.obstacles[30, 20]  # along a no-return beam: cleared

@@ -313,7 +313,11 @@ def test_sweeping_the_top_speed_alone_warns_naming_its_coupled_companions(tmp_pa
     assert res.returncode == 0 and "ok:" in res.stdout, res.stderr
     (line,) = res.stderr.strip().splitlines()
     assert line.startswith("warning: ")
-    assert "sweep_nav_speed.yaml:14: sweep: params.nav.max_vel_x varies without" in line
+    from waiter_cli.paths import REPO_ROOT
+
+    lines = (REPO_ROOT / "campaigns/sweep_nav_speed.yaml").read_text().splitlines()
+    at = next(i for i, t in enumerate(lines, 1) if t.strip().startswith("params.nav.max_vel_x:"))  # the sweep entry
+    assert f"sweep_nav_speed.yaml:{at}: sweep: params.nav.max_vel_x varies without" in line
     assert all(k in line for k in PROFILES["fast"] if k != "max_vel_x")
     assert line.endswith("zip them with it, or sweep profile")
     # waiter run campaign says it before anything runs (here --out is a file: exit 2, nothing run)
