@@ -74,7 +74,7 @@ class CarryParams(Strict):
     drive_timestep: float = Field(1.0 / 240.0, ge=0, description="the navigator's physics step while it "
                                   "carries the tray (its drive_timestep; 0: the scenario's step)")
     solver_iterations: int = Field(0, ge=0, description="PyBullet solver iterations while carrying "
-                                   "(0: the client's 50)")
+                                   "(0: the closed grippers' hold iterations, sim.arm_exec.HOLD_SOLVER_ITERATIONS = 150)")
     model: Literal["full", "frozen_arms"] = Field("frozen_arms", description="the robot while carrying (MoveBack "
                                                   "to GoToTable's end): its arm joints fixed where they hold the "
                                                   "tray, the fingers joints (sim.carry_model; ~2x cheaper steps, "
