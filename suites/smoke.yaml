@@ -10,7 +10,9 @@ description: a few trials of every thesis campaign, for pull requests
 campaigns:
   - campaign: perception
     trials: 5
-    expect: [pass_rate == 1]
+    # the default robot's calibration errors put the handles 5-15 mm off: the thesis's 3/10
+    # within the 11.5 mm slack is the bound (suites/thesis.yaml)
+    expect: [pass_rate >= 0.3, left_err_3d_mm.max <= 30, right_err_3d_mm.max <= 30]
   - campaign: perception_tray2
     trials: 3
     expect: [pass_rate == 1]
