@@ -30,7 +30,12 @@ import collections
 import cProfile
 import io
 import pstats
+import sys
 import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from integration import _set as set_override  # noqa: E402  (the --set rule of benchmarks/integration.py)
 
 CENTRES = ("physics", "render", "lidar", "contacts", "scene", "costmap", "ik", "ompl", "python")
 PB_CALLS = {"stepSimulation": "physics", "getCameraImage": "render", "rayTestBatch": "lidar",
@@ -123,17 +128,6 @@ def install(meter: Meter) -> None:
         self.__dict__["_node"] = value
         meter.set_node(self, value)
     SimWorld.node = property(get_node, set_node)
-
-
-def set_override(params: dict, item: str) -> None:
-    import yaml
-
-    key, _, value = item.partition("=")
-    *path, last = key.split(".")
-    d = params
-    for k in path:
-        d = d.setdefault(k, {})
-    d[last] = yaml.safe_load(value)
 
 
 def main() -> None:
