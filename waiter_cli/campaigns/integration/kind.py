@@ -65,14 +65,17 @@ class Integration(CampaignKind):
         seeded = seed_ompl(ctx.stream_seed("planner"))
         p: IntegrationParams = ctx.params
         conf, _ = configuration_for(p.configurations, ctx.trial)
-        t0, c0 = time.perf_counter(), time.process_time()
+        t0 = time.perf_counter()
         model = p.manipulation.robot_model or ctx.resolved.scenario_for(conf.scenario)[0].robot.model
         with use_model(model):  # the robot model (the thesis profile: phoebe_thesis, the thesis's arms)
-            out = _trial(ctx, p, conf)
+            out = _trial(ctx, p, conf, self.hooks(ctx))
         out.metrics["ompl_seeded"] = int(seeded)
         out.metrics["trial_wall_s"] = round(time.perf_counter() - t0, 3)
-        out.metrics["trial_cpu_s"] = round(time.process_time() - c0, 3)  # this process's CPU (a shared machine)
-        return out
+        return out  # trial_cpu_s: the worker's, as every kind's
+
+    def hooks(self, ctx: TrialContext):
+        """What a kind built on this one adds to the trial (``_trial``'s ``hooks``); None here."""
+        return None
 
     def tables(self, rows, resolved):
         from waiter_cli.campaigns.integration.report import integration_tables

@@ -48,22 +48,9 @@ class Serving(Integration):
 
         return make_params(*with_errors(profile, overrides, off={"manipulation": {"servo": {"enabled": False}}}), load)
 
-    def run_trial(self, ctx: TrialContext) -> TrialResult:
-        import time
-
-        from waiter_cli.campaigns.configurations import configuration_for
-        from waiter_cli.campaigns.integration.kind import _trial
-        from waiter_cli.manipulation.planner import seed_ompl
-
-        seeded = seed_ompl(ctx.stream_seed("planner"))
-        p: ServingParams = ctx.params
-        conf, _ = configuration_for(p.configurations, ctx.trial)
-        t0, c0 = time.perf_counter(), time.process_time()
-        out = _trial(ctx, p, conf, Hooks(ctx))
-        out.metrics["ompl_seeded"] = int(seeded)
-        out.metrics["trial_wall_s"] = round(time.perf_counter() - t0, 3)
-        out.metrics["trial_cpu_s"] = round(time.process_time() - c0, 3)
-        return out
+    def hooks(self, ctx: TrialContext) -> "Hooks":
+        """The integration trial (``Integration.run_trial``) with the load's hooks."""
+        return Hooks(ctx)
 
     def tables(self, rows, resolved):
         from waiter_cli.campaigns.serving.report import serving_tables
