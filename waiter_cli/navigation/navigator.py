@@ -328,13 +328,13 @@ class Navigator(SensingMixin, RecoveryMixin):
                 self.log(f"final check: yaw off by {err:.4f} rad, aligning again")
                 continue
             if cmd.blocked:
-                if blocked_since is None and self._people_near(people, est):
+                near = self._people_near(people, est)
+                if blocked_since is None and near:
                     self.waits += 1
                     self.log(f"blocked ({cmd.reason}) with a person near: waiting")
                 blocked_since = self.t if blocked_since is None else blocked_since
-                patience = p.blocked_patience_s
-                if self._people_near(people, est):  # a person in the way walks on: wait, do not push
-                    patience = max(patience, p.people.wait_s)
+                # a person in the way walks on: wait for them, do not push
+                patience = max(p.blocked_patience_s, p.people.wait_s) if near else p.blocked_patience_s
                 if self.t - blocked_since >= patience:
                     if recoveries >= p.max_recoveries:
                         self.stop()

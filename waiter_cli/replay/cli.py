@@ -21,6 +21,7 @@ def report_cmd(folder: Path = typer.Argument(Path("results"), help="folder holdi
     typer.echo(f"report: {path}")
 
 
+@guarded
 def replay_cmd(
     folder: Path = typer.Argument(..., help="a campaign's results folder (holding campaign.yaml and trials.csv)"),
     trial: int = typer.Option(..., "--trial", "-t", min=0, help="trial index (from 0)"),
@@ -31,13 +32,7 @@ def replay_cmd(
     fps: float = typer.Option(20.0, "--fps", help="frames per second of the clip (it plays in real time)"),
 ):
     """Play a recorded trial back (no physics) and write it as an MP4: trial, time, stage, outcome."""
-    from waiter_cli.errors import UserError
-
-    try:
-        _replay(folder, trial, out, view, fps)
-    except UserError as exc:  # one line, exit 2 (as cli.guarded does)
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(exc.exit_code) from None
+    _replay(folder, trial, out, view, fps)
 
 
 def _replay(folder: Path, trial: int, out: Optional[Path], view: str, fps: float) -> None:

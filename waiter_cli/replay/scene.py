@@ -32,17 +32,11 @@ class TrialInfo:
         return str(self.campaign.get("campaign", {}).get("kind", ""))
 
 
-def artifact_path(folder: Path, trial: int) -> Path:
-    """The file holding trial ``trial``'s recording (``report.clips.recording``)."""
-    from waiter_cli.report.clips import recording
-
-    return recording(folder, trial)
-
-
 def load_trial(folder: Path, trial: int) -> TrialInfo:
     """The folder's resolved campaign, the trial's row and its recording; a UserError if any is missing."""
     import yaml
 
+    from waiter_cli.report.clips import recording
     from waiter_cli.sim.recorder import has_motion, load_motion
 
     folder = Path(folder)
@@ -60,7 +54,7 @@ def load_trial(folder: Path, trial: int) -> TrialInfo:
     if trial not in rows:
         have = f"trials {min(rows)}..{max(rows)}" if rows else "no trials"
         raise UserError(f"--trial {trial}: not in {csv_path} ({have})")
-    npz = artifact_path(folder, trial)
+    npz = recording(folder, trial)
     keep = campaign.get("campaign", {}).get("keep_artifacts", "?")
     hint = f"recordings are kept for the trials below keep_artifacts = {keep} and for every trial that did not pass"
     if not npz.is_file():

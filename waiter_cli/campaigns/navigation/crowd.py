@@ -8,6 +8,8 @@ from typing import Any
 
 import numpy as np
 
+from waiter_cli.navigation.localisation import wrap
+
 
 def add_guests(sim, setup, rng, goal_world):
     """The scenario's guests in ``sim``, random ones away from the robot's start and the goal."""
@@ -23,7 +25,7 @@ def count_stops(times: np.ndarray, poses: np.ndarray, min_s: float = 0.5, near_e
         return 0
     dt = np.maximum(np.diff(times), 1e-9)
     v = np.hypot(*np.diff(poses[:, :2], axis=0).T) / dt
-    w = np.abs((np.diff(poses[:, 2]) + math.pi) % (2 * math.pi) - math.pi) / dt
+    w = np.abs(wrap(np.diff(poses[:, 2]))) / dt
     far = np.hypot(*(poses[1:, :2] - poses[-1, :2]).T) > near_end_m
     rest = (v < 0.02) & (w < 0.05)
     moved, stops, run = False, 0, 0.0

@@ -74,9 +74,8 @@ def make_params(profile: str, overrides: dict[str, Any], load) -> ServingParams:
     check_worlds(params.configurations, load, "serving", params.place.table)
     for c in params.configurations:
         if c.orders:
-            check_worlds([c], load, "serving", None)
-            _, world = load(c.scenario)
-            tables = set(world.tables()) | {o.name for o in load(c.scenario)[0].extra_objects}
+            scen, world = load(c.scenario)  # its world is checked above, with every configuration's
+            tables = set(world.tables()) | {o.name for o in scen.extra_objects}
             for table in c.orders:
                 if table not in tables:
                     from waiter_cli.campaigns.base import ParamError
