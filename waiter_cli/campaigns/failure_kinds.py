@@ -19,13 +19,14 @@ text; ``thesis_kind`` (``waiter_cli.thesis.failure_kind``) maps each to the same
 
 from __future__ import annotations
 
+from waiter_cli.manipulation.params import Tolerances
 from waiter_cli.thesis import failure_kind as thesis_kind  # the thesis's text as one of KINDS
 
 KINDS = ("handle_collision", "cartesian_path", "unequal_arms", "place_collision", "approach_planning",
          "place_failed", "tray_dropped", "reach", "other")
 
-HIT_N = 1.0  # N of robot-tray force during the approach that is a hit (= manipulation's hit_force_n default)
-PRESS_N = 15.0  # N on the table during the place that is a collision (= tolerances.place_force_n default)
+HIT_N = Tolerances().hit_force_n  # N of robot-tray force during the approach that is a hit
+PRESS_N = Tolerances().place_force_n  # N on the table during the place that is a collision
 FLOOR_M = 0.25  # a tray whose frame is more than this below the table it should be on has fallen
 
 

@@ -17,11 +17,12 @@ def pyplot():
     return plt
 
 
-def save_figure(fig, path: Path) -> Path:
-    """Lay out, write at the project's resolution and free a figure; returns the path."""
+def save_figure(fig, path: Path, metadata: dict | None = None) -> Path:
+    """Lay out, write at the project's resolution (with the PNG ``metadata``) and free a figure;
+    returns the path."""
     import matplotlib.pyplot as plt
 
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, metadata=metadata)
     plt.close(fig)
     return Path(path)

@@ -47,7 +47,7 @@ def overview_figure(campaigns: list[Campaign], out: Path) -> Path | None:
     key = _key(rows)
     if _drawn_key(out) == key:
         return out  # the same rows drawn before: matplotlib is not even imported
-    from waiter_cli.report.figures import DPI, pyplot
+    from waiter_cli.report.figures import pyplot, save_figure
     from waiter_cli.report.stats import wilson
 
     plt = pyplot()
@@ -76,9 +76,7 @@ def overview_figure(campaigns: list[Campaign], out: Path) -> Path | None:
     handles = [plt.Line2D([], [], color=colour, marker=marker, lw=1.6, label=name)
                for name, colour, marker, _ in series]  # all three, also when a profile did not run
     ax.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, fontsize=8, frameon=False)
-    fig.tight_layout()
-    fig.savefig(out, dpi=DPI, metadata={KEY: key})  # figures.save_figure, with the rows' key kept in the PNG
-    plt.close(fig)
+    save_figure(fig, out, metadata={KEY: key})  # the rows' key kept in the PNG
     return out
 
 

@@ -21,6 +21,7 @@ drawn values go into the trial's row (``columns``), the truth is for scoring onl
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -44,12 +45,21 @@ class Calibration:
     ptu_cmd: list = field(default_factory=lambda: [None, None])  # last command of each axis
 
     # ------------------------------------------------------------- the true robot
+    @functools.cached_property
+    def _cam_error(self) -> np.ndarray:
+        """The camera mount's error as a transform (drawn once per trial, so built once)."""
+        return _pose(self.cam_rpy, self.cam_xyz)
+
+    @functools.cached_property
+    def _lidar_error(self) -> np.ndarray:
+        return _pose((0.0, 0.0, self.lidar_yaw), (0.0, 0.0, 0.0))
+
     def camera_true(self, T_link: np.ndarray) -> np.ndarray:
         """The camera's true pose from its URDF link pose."""
-        return T_link @ _pose(self.cam_rpy, self.cam_xyz)
+        return T_link @ self._cam_error
 
     def lidar_true(self, T_link: np.ndarray) -> np.ndarray:
-        return T_link @ _pose((0.0, 0.0, self.lidar_yaw), (0.0, 0.0, 0.0))
+        return T_link @ self._lidar_error
 
     def ptu_true(self, pan: float, tilt: float) -> tuple[float, float]:
         """Commanded -> true angles (updates the backlash's direction)."""
@@ -93,10 +103,9 @@ class Calibration:
 def _pose(rpy, xyz) -> np.ndarray:
     import pybullet as p
 
-    T = np.eye(4)
-    T[:3, :3] = np.array(p.getMatrixFromQuaternion(p.getQuaternionFromEuler([float(a) for a in rpy]))).reshape(3, 3)
-    T[:3, 3] = xyz
-    return T
+    from waiter_cli.sim.camera import pose_matrix
+
+    return pose_matrix(xyz, p.getQuaternionFromEuler([float(a) for a in rpy]))
 
 
 def draw(budget, rng: np.random.Generator) -> Calibration:
