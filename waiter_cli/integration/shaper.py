@@ -76,9 +76,7 @@ class Shaper:
         return out if out is not None else self.before
 
     def tick(self) -> None:
-        from waiter_cli.sim.cups import timestep
-
-        self.t += timestep(self.sim.client)
+        self.t += float(self.sim.dt)  # this physics step's (SimWorld.step)
         if not self.active() or not self.history:
             return
         while len(self.history) > 1 and self.history[1][0] <= self.t - self.horizon:

@@ -146,10 +146,10 @@ class SpillMonitor:
         self.sim.post_step.pop("spill", None)
 
     def update(self) -> None:
-        from waiter_cli.sim.cups import cup_tilt_deg, read_cups, timestep, tray_relative
+        from waiter_cli.sim.cups import cup_tilt_deg, read_cups, tray_relative
 
         sim = self.sim
-        dt = timestep(sim.client)
+        dt = float(sim.dt)  # this physics step's (SimWorld.step)
         pos, rot, vel = read_cups(sim.client, self.ids, self.com)
         self.t += dt
         if self._v is None:

@@ -101,10 +101,6 @@ def cup_tilt_deg(rot: np.ndarray) -> np.ndarray:
     return np.degrees(np.arccos(np.clip(rot[:, 2, 2], -1.0, 1.0)))
 
 
-def timestep(client: int) -> float:
-    return float(p.getPhysicsEngineParameters(physicsClientId=client)["fixedTimeStep"])
-
-
 def hold_tray(sim) -> int:
     """Pin the tray where it is by a fixed constraint (its pose then set by ``move_tray``)."""
     pos, quat = p.getBasePositionAndOrientation(sim.tray_id, physicsClientId=sim.client)

@@ -241,8 +241,7 @@ class GuestCrowd:
 
     # ------------------------------------------------------------------ stepping
     def _hook(self) -> None:
-        dt = p.getPhysicsEngineParameters(physicsClientId=self.client)["fixedTimeStep"]
-        self._acc += dt
+        self._acc += self.sim.dt  # this physics step's (SimWorld.step)
         if self._acc >= UPDATE_S - 1e-9:
             self.update(self._acc)
             self._acc = 0.0

@@ -148,17 +148,19 @@ class SimWorld:
     node: str = ""    # the behaviour tree's running leaf (integration), for recordings
     load: list = field(default_factory=list)  # the tray's cups (config.load.Cup; bodies cup_0, cup_1, ...)
     calibration: object = None  # sim.calibration.Calibration: the true robot's errors (None: the URDF's)
+    dt: float = 0.0  # the physics time step of the step() running now (read once per call, for its hooks)
 
     # ---------------------------------------------------------------- stepping
     def step(self, n: int = 1) -> None:
         hooks, after = tuple(self.pre_step.values()), tuple(self.post_step.values())
+        self.dt = p.getPhysicsEngineParameters(physicsClientId=self.client)["fixedTimeStep"]  # ~1.5 us
         for _ in range(int(n)):
             for h in hooks:
                 h()
             p.stepSimulation(physicsClientId=self.client)
             for h in after:
                 h()
-        SIMULATED[0] += int(n) * p.getPhysicsEngineParameters(physicsClientId=self.client)["fixedTimeStep"]  # ~1.5 us
+        SIMULATED[0] += int(n) * self.dt
 
     def step_seconds(self, seconds: float) -> int:
         n = int(round(seconds / self.scenario.physics.timestep))
