@@ -17,6 +17,18 @@ from waiter_cli.errors import UserError
 LOCK_NAME = ".lock"
 
 
+def _holder_pid(fd: int, wait_s: float = 1.0) -> str:
+    """The pid the holder wrote, waiting briefly: it writes it just after taking the lock."""
+    import time
+
+    deadline = time.monotonic() + wait_s
+    while True:
+        holder = os.pread(fd, 32, 0).decode(errors="replace").strip()
+        if holder.isdigit() or time.monotonic() > deadline:
+            return holder
+        time.sleep(0.02)
+
+
 class FolderLock:
     """Hold ``folder``'s lock from :meth:`acquire` until :meth:`release` (or process exit)."""
 
@@ -35,7 +47,7 @@ class FolderLock:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:  # held by another live process
-            holder = os.pread(fd, 32, 0).decode(errors="replace").strip()
+            holder = _holder_pid(fd)
             os.close(fd)
             who = f"another waiter run (pid {holder})" if holder.isdigit() else "another waiter run"
             raise UserError(f"{self.folder}: {who} is writing here; wait for it or choose another --out") from None
