@@ -58,10 +58,11 @@ def campaign_dir(out_root: Path, resolved: Resolved) -> Path:
     return out_root / resolved.campaign.name
 
 
-def check_folder(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
+def check_folder(out_dir: Path, resolved: Resolved, fresh: bool) -> str | None:
     """Refuse ``out_dir`` when it holds results of another version of the campaign (unless
     ``fresh``), or a sweep (``sweep.json``) where a single campaign would write. A damaged
-    trials.db passes only if :func:`repair` can rebuild it (else one line saying what to do)."""
+    trials.db passes only if :func:`repair` can rebuild it (else one line saying what to do).
+    Returns what is wrong with the trials.db (``store.damage``), None when it reads."""
     if resolved.variant is None and (out_dir / "sweep.json").exists():
         raise UserError(f"{out_dir}: holds the variants of a sweep called {resolved.campaign.name!r}; "
                         f"choose another --out for campaign {resolved.campaign.name!r}")
@@ -70,13 +71,14 @@ def check_folder(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
         problem = damage(db_path)
         if problem is not None:
             _repairable(out_dir, resolved, problem)
-            return
+            return problem
         with ResultsStore(db_path) as store:
             old = store.get_meta("fingerprint")
         if old is not None and old != resolved.fingerprint():
             raise UserError(f"{out_dir}: holds results of a different version of campaign "
                             f"{resolved.campaign.name!r} (the campaign, scenario or parameters changed); "
                             f"re-run with --fresh to discard them, or choose another --out")
+    return None
 
 
 def folder_fingerprint(out_dir: Path) -> str | None:
@@ -107,18 +109,17 @@ def _repairable(out_dir: Path, resolved: Resolved, problem: str) -> None:
                         f"({type(exc).__name__}: {exc}); re-run with --fresh or choose another --out") from None
 
 
-def repair(out_dir: Path, resolved: Resolved) -> None:
-    """Rebuild a damaged trials.db from trials.csv (checked by :func:`_repairable`), saying so
-    in one line on stderr; the damaged file is kept as trials.db.damaged."""
+def repair(out_dir: Path, resolved: Resolved, problem: str | None) -> None:
+    """Rebuild a trials.db damaged by ``problem`` (:func:`check_folder` found it and checked it
+    repairable) from trials.csv, saying so in one line on stderr; the damaged file is kept as
+    trials.db.damaged. Nothing when ``problem`` is None."""
     import sys
 
     from waiter_cli.runner.store import rebuild_from_csv
 
-    db = out_dir / "trials.db"
-    problem = damage(db)
     if problem is None:
         return
-    _repairable(out_dir, resolved, problem)
+    db = out_dir / "trials.db"
     n = rebuild_from_csv(db, out_dir / "trials.csv", resolved.fingerprint())
     print(f"warning: {db}: damaged ({problem}); rebuilt from trials.csv ({n} trials), the damaged file kept as "
           f"{db.name}.damaged", file=sys.stderr, flush=True)
@@ -134,17 +135,22 @@ def remove_outputs(folder: Path, names) -> None:
             p.unlink()
 
 
-def prepare(out_dir: Path, resolved: Resolved, fresh: bool) -> None:
+_UNCHECKED = object()
+
+
+def prepare(out_dir: Path, resolved: Resolved, fresh: bool, problem=_UNCHECKED) -> None:
     """Make ``out_dir`` ready (its lock held): checked, emptied (``fresh``) or repaired, with
-    rows that record a runner failure rather than a trial dropped (they run again)."""
+    rows that record a runner failure rather than a trial dropped (they run again).
+    ``problem`` is what :func:`check_folder` returned when the caller has already checked."""
     from waiter_cli.runner.worker import is_runner_failure
 
-    check_folder(out_dir, resolved, fresh)
+    if problem is _UNCHECKED:
+        problem = check_folder(out_dir, resolved, fresh)
     db_path = out_dir / "trials.db"
     if fresh:
         remove_outputs(out_dir, OUTPUTS)
     out_dir.mkdir(parents=True, exist_ok=True)
-    repair(out_dir, resolved)
+    repair(out_dir, resolved, problem)
     with ResultsStore(db_path) as store:
         store.set_meta("fingerprint", resolved.fingerprint())
         store.discard([r["trial"] for r in store.rows() if is_runner_failure(r)])
@@ -204,10 +210,9 @@ def run_many(campaigns: list[Resolved], out_root: Path, workers: int | None = No
         with contextlib.ExitStack() as locks:
             for d in dirs:  # one run per folder: a second one is refused (exit 2) naming the holder
                 locks.enter_context(FolderLock(d))
-            for d, r in zip(dirs, campaigns):
-                check_folder(d, r, fresh)  # every folder before any is written
-            for d, r in zip(dirs, campaigns):
-                prepare(d, r, fresh)
+            problems = [check_folder(d, r, fresh) for d, r in zip(dirs, campaigns)]  # every folder before any is written
+            for d, r, problem in zip(dirs, campaigns, problems):
+                prepare(d, r, fresh, problem)
             with StopOnSignal() as stop:
                 with contextlib.ExitStack() as stack:
                     stores = [stack.enter_context(ResultsStore(d / "trials.db")) for d in dirs]
@@ -224,24 +229,13 @@ def run_many(campaigns: list[Resolved], out_root: Path, workers: int | None = No
                         _run_pending(runner, campaigns, jobs, dirs, stores, on_row, stop)
                     rows = [store.rows() for store in stores]  # every finished trial, also beyond --trials
                 covered = [len(set(range(total)) | {r["trial"] for r in rs}) for total, rs in zip(totals, rows)]
-                infos = [RunInfo(d, n, skip, rs, _requested(d, write_outputs(d, r.as_dict(), rs, n), total))
+                infos = [RunInfo(d, n, skip, rs, write_outputs(d, r.as_dict(), rs, n, requested=total))
                          for d, r, n, total, skip, rs in zip(dirs, campaigns, covered, totals, skipped, rows)]
     finally:
         runner.close()
     if stop.stopped:
         raise Interrupted(stop.signum, sum(len(rs) for rs in rows), sum(covered), infos)
     return infos
-
-
-def _requested(out_dir: Path, summary: dict, requested: int) -> dict:
-    """The outputs cover every finished trial in trials.db; when those go beyond ``--trials``
-    (an earlier, larger run), summary.json notes how many this run asked for."""
-    if summary.get("trials", requested) > requested:
-        import json
-
-        summary["requested"] = requested
-        (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
-    return summary
 
 
 def _run_pending(runner, campaigns: list[Resolved], jobs: list[tuple[int, int]], dirs: list[Path],

@@ -107,13 +107,19 @@ def write_tables(out_dir: Path, resolved_dict: dict, blocks: list) -> None:
     (out_dir / "tables.json").write_text(json.dumps(to_dict(doc), indent=2, allow_nan=False) + "\n")
 
 
-def write_outputs(out_dir: Path, resolved_dict: dict, rows: list[dict], total: int) -> dict:
+def write_outputs(out_dir: Path, resolved_dict: dict, rows: list[dict], total: int,
+                  requested: int | None = None) -> dict:
+    """Write trials.csv, summary.json, the tables, the plots and the provenance of ``rows``.
+    The outputs cover every finished trial; when those go beyond ``requested`` (this run's
+    ``--trials``, below an earlier, larger run's), summary.json notes it as ``requested``."""
     from waiter_cli.campaigns.registry import get_kind
 
     kind = get_kind(resolved_dict["campaign"]["kind"])
     rows = sorted(rows, key=lambda r: r["trial"])
     write_csv(out_dir / "trials.csv", rows)
     summary = summarise(rows, total, kind.summary(rows) if rows else {})
+    if requested is not None and summary.get("trials", requested) > requested:
+        summary["requested"] = requested
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
     write_tables(out_dir, resolved_dict, kind.tables(rows, resolved_dict))
     plots_dir = out_dir / "plots"
