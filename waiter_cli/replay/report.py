@@ -45,9 +45,10 @@ def report(folder: Path, clips: bool = True) -> Path:
 
     if not clips or not Path(folder).is_dir():
         return write_report(folder)
-    pending = todo(find_campaigns(Path(folder)))
+    campaigns = find_campaigns(Path(folder))
+    pending = todo(campaigns)
     if not pending:
-        return write_report(folder, render=lambda *a: None)
+        return write_report(folder, render=lambda *a: None, campaigns=campaigns)
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -68,4 +69,4 @@ def report(folder: Path, clips: bool = True) -> Path:
             done[0] += 1
             bar.update(task, completed=done[0])
 
-        return write_report(folder, render=render)
+        return write_report(folder, render=render, campaigns=campaigns)

@@ -158,13 +158,15 @@ def report_document(root: Path, campaigns: list[Campaign], render: Render | None
     return doc
 
 
-def write_report(root: Path, render: Render | None = None) -> Path:
+def write_report(root: Path, render: Render | None = None, campaigns: list[Campaign] | None = None) -> Path:
     """Write ``root/report.md`` and ``root/report.html``; returns the Markdown's path. ``render(folder,
-    trial, out)`` writes a missing clip (without it, only the clips already cached are shown)."""
+    trial, out)`` writes a missing clip (without it, only the clips already cached are shown);
+    ``campaigns`` are ``find_campaigns(root)`` when the caller has them already."""
     root = Path(root)
     if not root.is_dir():
         raise UserError(f"{root}: no such folder")
-    campaigns = find_campaigns(root)
+    if campaigns is None:
+        campaigns = find_campaigns(root)
     if not campaigns:
         raise UserError(f"{root}: no campaign results found (folders with a campaign.yaml)")
     doc = report_document(root, campaigns, render)
