@@ -137,7 +137,8 @@ def _cloud_plot(npz: Path, out: Path, plt) -> Path:
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
         ax.grid(alpha=0.3)
-    axs[0].legend(loc="upper right", fontsize=7, markerscale=8)
+    if axs[0].get_legend_handles_labels()[0]:  # a trial that found no tray has nothing to label
+        axs[0].legend(loc="upper right", fontsize=7, markerscale=8)
     fig.suptitle(f"Segmented cloud, {npz.stem.replace('_', ' ')}")
     save_figure(fig, out)
     return out
