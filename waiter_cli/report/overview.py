@@ -249,6 +249,14 @@ def thesis_failures_note() -> str:
     return f"Table 9: the thesis's {t['fail']} failures of {t['tests']}: {kinds} (waiter's: in its section)."
 
 
+def table_measures(campaigns: list[Campaign]):
+    """(spec, picks, measures) per thesis table in table order: the campaign chosen for each of
+    the table's profiles (None: not run) and the table's measures over those run."""
+    for spec in THESIS_TABLES:
+        picks = [chosen(spec, campaigns, p) for p in spec.profiles]
+        yield spec, picks, spec.measures([c for c in picks if c is not None])
+
+
 def overview(campaigns: list[Campaign]) -> Table:
     """The overview table over every thesis table, in table order."""
     from waiter_cli.report.method_note import method_notes
@@ -256,12 +264,11 @@ def overview(campaigns: list[Campaign]) -> Table:
     rows: list[list] = []
     used: list[str] = []
     chosen_by: dict[int, list] = {}
-    for spec in THESIS_TABLES:
-        picks = [chosen(spec, campaigns, p) for p in spec.profiles]
+    for spec, picks, measures in table_measures(campaigns):
         chosen_by[spec.number] = list(zip(spec.profiles, picks))
         used += [f"`{c.rel.as_posix()}` ({c.profile}{', ' + c.partial if c.partial else ''})"
                  for c in picks if c is not None]
-        for i, m in enumerate(spec.measures([c for c in picks if c is not None])):
+        for i, m in enumerate(measures):
             cells: list = [f"[{spec.label}](#{spec.anchor})" if i == 0 else "", m.label,
                            m.text(m.thesis, len(m.thesis))]
             for profile, c in zip(spec.profiles, picks):

@@ -19,14 +19,13 @@ CAPTION = ("Pass rate per thesis table and configuration: the thesis (black) bes
 def overview_rows(campaigns: list[Campaign]) -> list[tuple[str, list]]:
     """(label, [thesis (k, n), default profile's (k, n) or None, thesis profile's or None]) for
     every pass-rate row of the overview, in table order; tables no campaign ran are left out."""
-    from waiter_cli.report.overview import THESIS_TABLES, chosen
+    from waiter_cli.report.overview import table_measures
 
     out = []
-    for spec in THESIS_TABLES:
-        picks = [chosen(spec, campaigns, p) for p in spec.profiles]
+    for spec, picks, measures in table_measures(campaigns):
         if not any(picks):
             continue
-        for m in spec.measures([c for c in picks if c is not None]):
+        for m in measures:
             if not m.is_rate:
                 continue
             ours = [None if c is None else m.value(c) for c in picks]
