@@ -227,7 +227,8 @@ class PickPlace:
         if self.p.servo.enabled:  # look again: the grippers against the handles (manipulation/servo.py)
             from waiter_cli.manipulation.servo import corrected_approach, corrected_tray
 
-            path = corrected_approach(self, q_r, q_l, path, seq.approach_m * tg.approach_r, seq.approach_m * tg.approach_l)
+            path = corrected_approach(self, q_r, q_l, path, seq.approach_m * tg.approach_r, seq.approach_m * tg.approach_l,
+                                      T_tray)
             T_tray = corrected_tray(self, T_tray, handles_right, handles_left)
         probe = PeakProbe(self.ex)
         q_r, q_l = self._exec(path, "approach", True, probe)

@@ -6,11 +6,12 @@ pre-grasp the fingers and the handles are in the same cloud, so their relative o
 to the camera's error, and the gripper's offset from where the arm's kinematics says it is
 holds the arm's error too. ``measure_offsets``: one depth frame from the camera where it is
 (the PTU has not moved since the handles were perceived), expressed in base_footprint through
-the nominal kinematics and the PTU encoders; per arm, the nominal gripper (``wrist_roll_link``
-and the two fingers: the URDF's collision boxes sampled on their faces, posed by Pinocchio FK
-from the arm's encoders and the commanded finger opening) is registered onto the cloud points
-near it by translation-only ICP (trimmed: points farther than ``gate_m`` from the model are
-left out, the gate shrinking each round). The registration's translation d = observed - FK is
+the nominal kinematics and the PTU encoders; per arm, the nominal gripper and wrist
+(``MODEL_LINKS``: the wrist roll and pitch links, the two fingers and the elbow yaw link, the
+URDF's collision boxes and spheres sampled on their surfaces, posed by Pinocchio FK from the
+arm's encoders and the commanded finger opening) is registered onto the cloud points near it
+(the perceived tray's own points left out: ``off_tray``) by translation-only ICP (trimmed:
+points farther than ``gate_m`` from the model are left out, the gate shrinking each round). The registration's translation d = observed - FK is
 the sum of the camera's and the arm's errors where the gripper is; the approach then ends at
 the planned grasp minus d (``PickPlace``: a Cartesian approach by ``approach - d``), so the
 fingers reach the handle as the cloud saw it relative to them.
@@ -29,6 +30,12 @@ from pydantic import Field
 
 from waiter_cli.config.base import Strict
 
+GRIPPER_LINKS = ("wrist_roll_link", "gripper_finger1_link", "gripper_finger2_link")
+# the gripper and the arm's links above it up to the elbow yaw: the cloud near the gripper holds
+# these too, and left out of the model they pulled the gripper's registration up onto the wrist
+# (+12..+28 mm in z on tray2's bridge grasp, whose pitched wrist is in view above the fingers)
+MODEL_LINKS = GRIPPER_LINKS + ("wrist_pitch_link", "elbow_yaw_link")
+
 
 class ServoParams(Strict):
     """The pre-grasp look (off: the open-loop pick, the negative control)."""
@@ -39,31 +46,94 @@ class ServoParams(Strict):
     rounds: int = Field(8, ge=1, le=50)
     min_points: int = Field(40, ge=3, description="fewer matched points: no correction for that arm")
     max_correction_m: float = Field(0.03, gt=0, description="a larger measured offset is not trusted (no correction)")
-    styles: tuple[str, ...] = Field(("tab",), description=(
-        "handle styles the look runs for: on tray2's bridge bar the registration locks onto the bar (dz +13..+24 mm in "
-        "all 10 Tray2 trials measured) and drove the wrist into the handle, so bridge handles are picked open loop"))
+    links: tuple[str, ...] = Field(MODEL_LINKS, min_length=1, description=(
+        "the arm's links (without the '<side>_arm_' prefix) whose URDF shapes, posed by FK, are the registered model"))
+    tray_clear_m: float = Field(0.005, ge=0, description=(
+        "cloud points within this of the perceived tray (its URDF's boxes at the pose the pick perceived, the same "
+        "camera frame) are the tray's, not the arm's; 0: keep them"))
+    styles: tuple[str, ...] = Field(("tab", "bridge"), description="handle styles the look runs for")
 
 
-GRIPPER_LINKS = ("wrist_roll_link", "gripper_finger1_link", "gripper_finger2_link")
-
-
-@functools.lru_cache(maxsize=4)
-def _boxes(urdf: str, side: str) -> tuple:
-    """(link, origin xyz, size) of the collision boxes of a gripper's links, from the URDF."""
+@functools.lru_cache(maxsize=8)
+def _shapes(urdf: str, side: str, links: tuple[str, ...]) -> tuple:
+    """(link, origin xyz, ("box", size) or ("sphere", radius)) of the collision shapes of
+    ``side``'s arm links ``links`` (names without the ``<side>_arm_`` prefix), from the URDF."""
     root = ET.parse(urdf).getroot()
+    want = {f"{side}_arm_{n}" for n in links}
     out = []
     for link in root.findall("link"):
         name = link.get("name")
-        if name not in {f"{side}_arm_{n}" for n in GRIPPER_LINKS}:
+        if name not in want:
             continue
         for col in link.findall("collision"):
-            box = col.find("geometry/box")
-            if box is None:
-                continue
             org = col.find("origin")
-            xyz = [float(v) for v in (org.get("xyz", "0 0 0") if org is not None else "0 0 0").split()]
-            out.append((name, tuple(xyz), tuple(float(v) for v in box.get("size").split())))
+            xyz = tuple(float(v) for v in (org.get("xyz", "0 0 0") if org is not None else "0 0 0").split())
+            box, sph = col.find("geometry/box"), col.find("geometry/sphere")
+            if box is not None:
+                out.append((name, xyz, ("box", tuple(float(v) for v in box.get("size").split()))))
+            elif sph is not None:
+                out.append((name, xyz, ("sphere", float(sph.get("radius")))))
     return tuple(out)
+
+
+def _sphere_surface(xyz, radius: float, step: float = 0.002) -> np.ndarray:
+    """About one point per ``step`` squared on a sphere (a Fibonacci lattice)."""
+    n = max(8, int(4 * np.pi * radius ** 2 / step ** 2))
+    i = np.arange(n) + 0.5
+    z = 1 - 2 * i / n
+    phi = np.pi * (1 + 5 ** 0.5) * i
+    r = np.sqrt(1 - z ** 2)
+    return radius * np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1) + np.asarray(xyz)
+
+
+def _rpy(r: float, p: float, y: float) -> np.ndarray:
+    cr, sr, cp, sp_, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return np.array([[cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
+                     [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
+                     [-sp_, cp * sr, cp * cr]])
+
+
+def _origin(el) -> np.ndarray:
+    T = np.eye(4)
+    if el is not None:
+        T[:3, :3] = _rpy(*(float(v) for v in el.get("rpy", "0 0 0").split()))
+        T[:3, 3] = [float(v) for v in el.get("xyz", "0 0 0").split()]
+    return T
+
+
+@functools.lru_cache(maxsize=8)
+def tray_boxes(urdf: str) -> tuple:
+    """(pose in the tray's root frame, half size) of every collision box of a tray URDF whose
+    links hang from the root by fixed joints (the catalogue's trays)."""
+    root = ET.parse(urdf).getroot()
+    parent = {j.find("child").get("link"): (j.find("parent").get("link"), _origin(j.find("origin")))
+              for j in root.findall("joint")}
+
+    def pose(link):
+        if link not in parent:
+            return np.eye(4)
+        up, T = parent[link]
+        return pose(up) @ T
+
+    out = []
+    for link in root.findall("link"):
+        for col in link.findall("collision"):
+            box = col.find("geometry/box")
+            if box is not None:
+                T = pose(link.get("name")) @ _origin(col.find("origin"))
+                out.append((T, np.array([float(v) for v in box.get("size").split()]) / 2))
+    return tuple(out)
+
+
+def off_tray(points: np.ndarray, urdf: str, T_tray: np.ndarray, clear: float) -> np.ndarray:
+    """``points`` (base frame) farther than ``clear`` from every box of the tray at ``T_tray``."""
+    keep = np.ones(len(points), bool)
+    for T_box, half in tray_boxes(urdf):
+        T = np.linalg.inv(np.asarray(T_tray, float) @ T_box)
+        q = np.abs(points @ T[:3, :3].T + T[:3, 3]) - half
+        d = np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0)
+        keep &= d > clear
+    return points[keep]
 
 
 def _box_surface(xyz, size, step: float = 0.002) -> np.ndarray:
@@ -82,15 +152,15 @@ def _box_surface(xyz, size, step: float = 0.002) -> np.ndarray:
     return np.concatenate(pts) + np.asarray(xyz)
 
 
-def gripper_model(kin, side: str, q7, finger_q: float) -> np.ndarray:
-    """The nominal gripper's surface points in base_footprint for the encoders' ``q7``."""
+def gripper_model(kin, side: str, q7, finger_q: float, links: tuple[str, ...] = GRIPPER_LINKS) -> np.ndarray:
+    """The nominal gripper's (and ``links``') surface points in base_footprint for the encoders' ``q7``."""
     joints = dict(kin.arm_joints(side, q7))
     joints[f"{side}_arm_gripper_finger1_joint"] = float(finger_q)
     joints[f"{side}_arm_gripper_finger2_joint"] = -float(finger_q)
     pts = []
-    for name, xyz, size in _boxes(str(kin.urdf), side):
+    for name, xyz, (shape, size) in _shapes(str(kin.urdf), side, tuple(links)):
         T = kin.fk(name, joints)
-        local = _box_surface(xyz, size)
+        local = _box_surface(xyz, size) if shape == "box" else _sphere_surface(xyz, size)
         pts.append(local @ T[:3, :3].T + T[:3, 3])
     return np.concatenate(pts)
 
@@ -103,13 +173,16 @@ class Registration:
     ok: bool
 
 
-def register(model: np.ndarray, cloud: np.ndarray, sp: ServoParams) -> Registration:
-    """Translation-only trimmed ICP of the observed points near ``model`` onto it."""
+def register(model: np.ndarray, cloud: np.ndarray, sp: ServoParams, tray=None) -> Registration:
+    """Translation-only trimmed ICP of the observed points near ``model`` onto it; with
+    ``tray`` (its URDF, its perceived pose in base_footprint) the tray's points left out."""
     from scipy.spatial import cKDTree
 
     tree = cKDTree(model)
     lo, hi = model.min(axis=0) - sp.crop_m, model.max(axis=0) + sp.crop_m
     near = cloud[np.all((cloud >= lo) & (cloud <= hi), axis=1)]  # the box around it first (cheap)
+    if tray is not None and sp.tray_clear_m > 0:
+        near = off_tray(near, tray[0], tray[1], sp.tray_clear_m)
     d0, _ = tree.query(near, distance_upper_bound=sp.crop_m)
     obs = near[np.isfinite(d0)]
     t = np.zeros(3)
@@ -143,8 +216,10 @@ def _coarse(tree, obs: np.ndarray, sp: ServoParams) -> np.ndarray:
     return best
 
 
-def measure_offsets(sim, sp: ServoParams, q: dict, finger_q: dict, rng: np.random.Generator) -> dict:
-    """Per arm (``right``, ``left``) the Registration of its gripper in one fresh depth frame."""
+def measure_offsets(sim, sp: ServoParams, q: dict, finger_q: dict, rng: np.random.Generator,
+                    T_tray: np.ndarray | None = None) -> dict:
+    """Per arm (``right``, ``left``) the Registration of its gripper in one fresh depth frame
+    (without the points of the tray where the pick perceived it, ``T_tray`` in base_footprint)."""
     from waiter_cli.kinematics.phoebe import shared_kinematics
     from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
 
@@ -152,10 +227,11 @@ def measure_offsets(sim, sp: ServoParams, q: dict, finger_q: dict, rng: np.rando
     cam = DepthCamera(sim.client, sim.scenario.sensors.camera)
     frame = cam.capture(camera_pose_world(sim), rng)
     cloud = to_frame(frame.points, kin.camera_pose(*sim.robot.ptu_angles()))
-    return {side: register(gripper_model(kin, side, q[side], finger_q[side]), cloud, sp) for side in q}
+    tray = None if T_tray is None or sim.tray_model is None else (str(sim.tray_model.urdf_path), T_tray)
+    return {side: register(gripper_model(kin, side, q[side], finger_q[side], sp.links), cloud, sp, tray) for side in q}
 
 
-def corrected_approach(run, q_r, q_l, path, delta_r, delta_l) -> np.ndarray:
+def corrected_approach(run, q_r, q_l, path, delta_r, delta_l, T_tray=None) -> np.ndarray:
     """``PickPlace``'s approach after the pre-grasp look: per arm a Cartesian line by
     ``delta - offset`` from where the arm is (``path`` unchanged for an arm whose gripper was
     not found, and entirely when neither was or a corrected line is not feasible). Records
@@ -170,7 +246,7 @@ def corrected_approach(run, q_r, q_l, path, delta_r, delta_l) -> np.ndarray:
         return path
     rng = np.random.default_rng(run.rng.bit_generator.seed_seq.spawn(1)[0])  # its own stream: no draw of run.rng
     q = {"right": sim.robot.arm_positions("right"), "left": sim.robot.arm_positions("left")}
-    regs = measure_offsets(sim, sp, q, {s: sim.robot.gripper_position(s) for s in q}, rng)
+    regs = measure_offsets(sim, sp, q, {s: sim.robot.gripper_position(s) for s in q}, rng, T_tray)
     for side, r in regs.items():
         for a, v in zip("xyz", r.offset):
             run.m[f"servo_{side}_d{a}_mm"] = round(1000 * float(v), 2)
