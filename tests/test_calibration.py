@@ -133,3 +133,46 @@ def test_an_error_budget_sweep_draws_one_line_per_source(tmp_path):
     (sw,), _ = find_sweeps(out, find_campaigns(out))
     lines, _ = points(sw, budget_axis(sw))
     assert {k: [p[0] for p in v] for k, v in lines.items()} == {"ptu": [0.0, 1.0, 4.0], "wheels": [0.0, 2.0]}
+
+
+def test_the_look_finds_the_gripper_beside_tray2s_bridge_bar_not_on_its_wrist():
+    """Tray2's bridge grasp (the wrist pitched down in view above the fingers, the bar between
+    them): the gripper-and-wrist model, the tray's points left out, measures the truth within
+    4 mm on both arms (2.3 and 1.5); the gripper alone with the tray's points kept (the first build) was
+    pulled 12-28 mm up onto the wrist."""
+    from waiter_cli.kinematics.phoebe import shared_kinematics
+    from waiter_cli.manipulation import grasps as G
+    from waiter_cli.manipulation import kinematics as K
+    from waiter_cli.manipulation.servo import GRIPPER_LINKS, ServoParams, measure_offsets, off_tray
+
+    scen, world = _load("cafe_manipulation_tray2")
+    kin = shared_kinematics()
+    with open_client() as client:
+        sim = build_world(client, scen, world, np.random.default_rng(0))
+        C.apply(sim, C.draw(ErrorBudget(), np.random.default_rng(3)))
+        sim.robot.set_ptu(0.0, -0.7)
+        h = sim.handles_in_base()
+        tg = G.targets(sim.tray_model, h["right"], h["left"], G.GraspVariant("bridge"))
+        for side, T, app in (("right", tg.T_r, tg.approach_r), ("left", tg.T_l, tg.approach_l)):
+            q = K.arm_model(side).ik(K.offset_pose(T, -0.054 * app), rng=np.random.default_rng(0))
+            assert q.ok, side
+            sim.robot.set_arm_positions(side, q.q, reset=True)
+            sim.robot.open_gripper(side)
+        sim.step_seconds(1.0)
+        B = np.linalg.inv(sim.base_matrix())
+        seen = kin.camera_pose(*sim.robot.ptu_angles()) @ np.linalg.inv(B @ sim.camera_pose())
+        T_tray = seen @ B @ sim.tray_pose()  # the tray where the cloud shows it (what perception gets)
+        enc = {s: sim.robot.arm_positions(s) for s in ("right", "left")}
+        fingers = {s: sim.robot.gripper_position(s) for s in enc}
+        regs = measure_offsets(sim, ServoParams(), enc, fingers, np.random.default_rng(0), T_tray)
+        old = measure_offsets(sim, ServoParams(links=GRIPPER_LINKS, tray_clear_m=0.0), enc, fingers,
+                              np.random.default_rng(0), T_tray)
+        for side in enc:
+            link = f"{side}_arm_wrist_roll_link"
+            p_seen = (seen @ B @ sim.robot.link_pose(link))[:3, 3]
+            truth = p_seen - kin.fk(link, kin.arm_joints(side, enc[side]))[:3, 3]
+            assert regs[side].ok and np.linalg.norm(regs[side].offset - truth) < 0.004, (side, regs[side].offset, truth)
+            assert np.linalg.norm(old[side].offset - truth) > 0.008, (side, old[side].offset, truth)
+        on_bar = (T_tray @ np.array([0.175, 0.0, 0.09, 1.0]))[:3]  # the bar's top face
+        assert len(off_tray(np.array([on_bar, on_bar + [0, 0, 0.02]]), str(sim.tray_model.urdf_path), T_tray,
+                            0.005)) == 1
