@@ -25,7 +25,7 @@ from .leaves import SkillLeaf, Trial
 from .motion import CarryMonitor, straight
 
 
-def _navigate(leaf: SkillLeaf, goal, belief, held=()):
+def _navigate(leaf: SkillLeaf, goal, belief, held=(), tray_in_base=None):
     """Navigator from ``belief`` to ``goal`` (both in the world's frame, where the tables and the
     planning scene are); (estimate, None) or (None, Failure). The navigator works in the map's
     own frame: the poses go onto the map and the estimate comes back through the map's
@@ -43,8 +43,10 @@ def _navigate(leaf: SkillLeaf, goal, belief, held=()):
         nav = nav.model_copy(update={"ptu_pan": t.p.look_up.pan, "ptu_tilt": t.p.look_up.tilt,
                                      "drive_timestep": c.drive_timestep, "solver_iterations": c.solver_iterations})
     frame = t.map_frame or MapFrame()  # the world's poses (tables, the belief) placed on the map by its drawing
-    res = Navigator(t.sim, t.grid, nav, rngs, frame.to_map(belief, "content"), held=held, surface=t.map_surface).go_to(
-        frame.to_map(goal, "content"))
+    navigator = Navigator(t.sim, t.grid, nav, rngs, frame.to_map(belief, "content"), held=held, surface=t.map_surface)
+    if held and tray_in_base is not None:  # people keep their distance from the carried tray too
+        navigator.dwa.carrying(tray_circles(t, tray_in_base))
+    res = navigator.go_to(frame.to_map(goal, "content"))
     t.nav_events += [(round(t.clock + s, 2), leaf.name, what) for s, what in res.events]
     t.phase("drive", res.sim_s)
     t.collided(res.collisions, res.collided_with)
@@ -53,6 +55,8 @@ def _navigate(leaf: SkillLeaf, goal, belief, held=()):
     m["path_length_m"] = round(m.get("path_length_m", 0.0) + driven_length(res.driven), 3)
     m["replans"] = m.get("replans", 0) + res.replans
     m["recoveries"] = m.get("recoveries", 0) + res.recoveries
+    if navigator.tracker is not None:  # people (issue 29)
+        m["waits"], m["people_tracked"] = m.get("waits", 0) + res.waits, m.get("people_tracked", 0) + res.people_tracks
     if not held:
         t.driven += [(float(x), float(y), float("nan")) for x, y, _ in res.driven]
     fail = nav_failure(res)
@@ -102,6 +106,15 @@ def carried(t: Trial) -> tuple[str, ...]:
     from waiter_cli.sim.cups import cup_names
 
     return ("tray", *cup_names(t.sim))
+
+
+def tray_circles(t: Trial, tray_in_base) -> np.ndarray:
+    """Circles (x, y, r; base frame) covering the held tray's outline (``start_carry``'s box)
+    where the robot believes it holds it: two along its long axis."""
+    hx, hy = abs(t.sim.tray_model.handles.plus_x[0]), t.p.carry.tray_half_width_m
+    T = np.asarray(tray_in_base, float)
+    centres = (T[:2, :2] @ np.array([[-hx / 2, hx / 2], [0.0, 0.0]])).T + T[:2, 3]
+    return np.column_stack([centres, np.full(2, np.hypot(hx / 2, hy))])
 
 
 def start_carry(t: Trial, skip=()) -> CarryMonitor:
@@ -196,7 +209,7 @@ class GoToTable(SkillLeaf):
         self.bb.place_target = st[0].target
         if t.carry is None:
             start_carry(t)
-        est, fail = _navigate(self, st[0].pre, belief, held=carried(t))
+        est, fail = _navigate(self, st[0].pre, belief, held=carried(t), tray_in_base=held.tray_in_base)
         if fail is not None:
             if t.lost_belief is not None:  # a retry starts where the navigator stopped
                 self.bb.base_belief = tuple(float(v) for v in t.lost_belief)
@@ -225,7 +238,7 @@ class GoToTable(SkillLeaf):
         self.bb.place_target = (gx + ahead * np.cos(gyaw), gy + ahead * np.sin(gyaw))
         if t.carry is None:
             start_carry(t)
-        est, fail = _navigate(self, (gx, gy, gyaw), belief, held=carried(t))
+        est, fail = _navigate(self, (gx, gy, gyaw), belief, held=carried(t), tray_in_base=held.tray_in_base)
         if fail is not None:
             return fail
         fail = carry_failure(t)

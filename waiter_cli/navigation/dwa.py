@@ -123,6 +123,12 @@ class DWAPlanner:
         self._r_circ = circumscribed_radius(self._footprint)
         self._latched_goal: tuple[float, float] | None = None
         self._dense: tuple | None = None  # (global path key, the path densified)
+        self.people_circles = FOOTPRINT_CIRCLES  # the robot's shape the people terms measure from
+
+    def carrying(self, circles: np.ndarray) -> None:
+        """Add circles (x, y, r; base frame) covering what the robot carries to its shape in the
+        people terms (a held tray reaching beyond the footprint keeps its distance from people too)."""
+        self.people_circles = np.vstack([FOOTPRINT_CIRCLES, np.asarray(circles, float).reshape(-1, 3)])
 
     def reset(self) -> None:
         self._latched_goal = None
@@ -267,7 +273,7 @@ class DWAPlanner:
         ahead = c * (P[:, 0] - pose[0]) + s * (P[:, 1] - pose[1]) > 0.0
         if not ahead.any():
             return p.max_vel_x
-        ox, oy, orad = FOOTPRINT_CIRCLES.T
+        ox, oy, orad = self.people_circles.T
         cx, cy = pose[0] + c * ox - s * oy, pose[1] + s * ox + c * oy
         d = np.hypot(cx[None] - P[ahead, 0, None], cy[None] - P[ahead, 1, None]) - orad[None]
         clear = float((d.min(axis=1) - P[ahead, 4]).min())
@@ -278,7 +284,7 @@ class DWAPlanner:
     def people_terms(self, pose, traj: np.ndarray, times: np.ndarray, people: np.ndarray):
         """Per rollout: the personal-space cost and whether it is illegal. Each person moves at
         constant velocity; the clearance is from the person's circle to the footprint's covering
-        circles (``FOOTPRINT_CIRCLES``) at every ~0.2 s of the rollout. A rollout is illegal if it
+        circles (``people_circles``) at every ~0.2 s of the rollout. A rollout is illegal if it
         comes closer than ``people_hard_margin`` to a person and closer than the robot is now
         (moving away from someone already near stays allowed); else it costs
         ``people_bias * max_t (personal_space - clearance)+ / personal_space / (1 + t)``."""
@@ -294,7 +300,7 @@ class DWAPlanner:
         t = np.concatenate([[0.0], times[idx]])
         T = np.concatenate([np.broadcast_to(np.asarray(pose, np.float32)[None, None], (S, 1, 3)), traj[:, idx]], 1)
         c, s = np.cos(T[..., 2])[..., None], np.sin(T[..., 2])[..., None]
-        ox, oy, orad = FOOTPRINT_CIRCLES.T
+        ox, oy, orad = self.people_circles.T
         cx, cy = T[..., 0, None] + c * ox - s * oy, T[..., 1, None] + s * ox + c * oy  # (S, m, 3)
         px = P[:, 0][None] + P[:, 2][None] * t[:, None]  # (m, K)
         py = P[:, 1][None] + P[:, 3][None] * t[:, None]

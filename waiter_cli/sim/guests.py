@@ -14,23 +14,24 @@ pedestrian dynamics", Phys. Rev. E 51, 4282, in its circular form (Helbing, Fark
 
     (v0_i e_i - v_i) / tau                                   (driving to the next waypoint)
   + sum_j A exp((r_i + r_j - d_ij) / B) n_ij w(phi_ij)       (other guests; anisotropy w)
-  + A_r exp((r_i - d_ir) / B_r) n_ir w(phi_ir)               (the robot: its footprint polygon)
-  + U0 / R exp(-d_iW / R) n_iW                               (furniture and walls)
+  + A_r exp((r_i - d_ir) / B_r) n_ir w(phi_ir)               (the robot)
+  + U0 / R exp(-(d_iW - r_i) / R) n_iW                       (furniture and walls)
 
 with w(phi) = lam + (1 - lam) (1 + cos phi) / 2 (people react less to what is behind them),
-speeds capped at 1.3 v0. Parameters: tau 0.5 s, A 2.1 m/s^2, B 0.3 m, lam 0.35 (HM95's
-V0 = 2.1 m^2/s^2, sigma = 0.3 m); the robot A_r 2.66 m/s^2, B_r 0.79 m, lam_r 0.59 (the
-person-robot interaction fitted by Ferrer, Garrell & Sanfeliu 2013, "Robot companion: a
-social-force based approach with human awareness-navigation in crowded environments", IROS);
-furniture U0 10 m^2/s^2, R 0.2 m (HM95). A repulsion from someone ahead also pushes sideways
-(``SIDESTEP`` of its magnitude, to the side the guest's goal lies on, else to the right), so
-two people walking at each other, or a guest walking at the robot, pass instead of standing
-nose to nose (the circular model's deadlock). Within ``YIELD_M`` of the robot a guest does
-not walk further towards it, nor does its own step take it closer (so a contact is the robot
-driving into someone). Overlapping guests are pushed apart (bodies do
-not interpenetrate). A guest walks its route's waypoints in order (next within 0.3 m, or when
-it got no 0.3 m nearer in 4 s: blocked, it changes its mind), then starts again. The robot's true pose is what the guests react to (they are part of the
-simulated world, not of the navigation stack).
+d_ir, d_iW from the guest's centre to the robot's outline (its footprint, with what it carries:
+``held``) and to the furniture, speeds capped at 1.3 v0. Parameters: tau 0.5 s, A 2.1 m/s^2,
+B 0.3 m, lam 0.35 (HM95's V0 = 2.1 m^2/s^2, sigma = 0.3 m); the robot A_r 2.66
+m/s^2, B_r 0.79 m, lam_r 0.59 (the person-robot interaction fitted by Ferrer, Garrell &
+Sanfeliu 2013, "Robot companion: a social-force based approach with human awareness-navigation
+in crowded environments", IROS); obstacles U0 10 m^2/s^2, R 0.2 m (HM95's border potential).
+A repulsion from someone ahead also pushes sideways (``SIDESTEP`` of its
+magnitude, to the side the guest's goal lies on, else right), so two people walking at each
+other, or at the robot, pass instead of standing nose to nose (the circular model's deadlock).
+Within ``YIELD_M`` of the robot a guest does not walk further towards it, nor does its own
+step take it closer (a contact is the robot driving into someone). Overlapping guests are
+pushed apart. A guest walks its route's waypoints in order (next within 0.3 m, or when it got
+no 0.3 m nearer in 4 s: blocked, it changes its mind), then starts again. The guests react to
+the robot's true pose (they are part of the simulated world, not of the navigation stack).
 
 Randomness: only the ``rng`` given (the trial's ``guests`` stream): random guests' starts,
 routes and speeds (``Guests.count``), drawn in a fixed order; the dynamics are deterministic.
@@ -39,7 +40,7 @@ Scoring (ground truth, read by the campaign only): ``tracks`` (every guest's pos
 update), ``min_clearance`` and ``intrusion_s`` (the robot's footprint against the guests'
 cylinders, ``INTRUSION_M``), ``min_approach`` (the smallest clearance while the robot itself
 moved towards that guest faster than ``APPROACH_V``: what the robot, not the guests, made),
-``contacts`` (PyBullet contact episodes robot-guest).
+``contacts`` (PyBullet contact episodes robot-guest, or with what the robot carries).
 """
 
 from __future__ import annotations
@@ -134,10 +135,9 @@ def polygon_distance(pts: np.ndarray, poly: np.ndarray) -> tuple[np.ndarray, np.
 
 
 def random_guests(setup, world, rng: np.random.Generator, avoid=()) -> list[tuple[np.ndarray, np.ndarray, float]]:
-    """``setup.count`` random guests on the free floor of ``world``: (start, route (k, 2),
-    speed) each; starts and waypoints ``setup.clearance`` from the ``avoid`` points (the robot's
-    start and goal), legs between them clear of the furniture by the guest's radius + 0.25 m.
-    Rejection sampling with a fixed number of draws per attempt (reproducible)."""
+    """``setup.count`` random guests on the free floor of ``world``: (start, route (k, 2), speed)
+    each; starts and waypoints ``setup.clearance`` from the ``avoid`` points, legs clear of the
+    furniture by the radius + 0.25 m (rejection sampling, a fixed number of draws per attempt)."""
     circles, rects, bounds = obstacles_of(world)
     (x0, x1), (y0, y1) = bounds
     margin = setup.radius + 0.25
@@ -181,10 +181,9 @@ def random_guests(setup, world, rng: np.random.Generator, avoid=()) -> list[tupl
 class GuestCrowd:
     def __init__(self, sim, setup, rng: np.random.Generator, robot_outline: np.ndarray, avoid=()):
         """People of ``setup`` (a :class:`~waiter_cli.config.scenario.Guests`) in ``sim``;
-        ``robot_outline``: the robot's footprint polygon (base frame) the guests keep away from
-        and the clearance is scored against; ``avoid``: points random guests keep away from.
-        Registers its pre-step hook ``sim.pre_step["guests"]`` and names the bodies
-        ``guest_0``... in ``sim.bodies``."""
+        ``robot_outline``: the robot's footprint (base frame) the guests keep away from and the
+        clearance is scored against; ``avoid``: points random guests keep away from. Registers
+        ``sim.pre_step["guests"]``; the bodies are ``guest_0``... in ``sim.bodies``."""
         self.sim, self.setup, self.client = sim, setup, sim.client
         self.outline = np.asarray(robot_outline, float)
         self.circles, self.rects, self.bounds = obstacles_of(sim.world)
@@ -221,6 +220,7 @@ class GuestCrowd:
         self.contacts = 0
         self._touching: set[int] = set()
         self.contact_with: list[str] = []
+        self.held = lambda: ()  # what the robot carries now: (body, outline (k, 2) in its frame) pairs
         sim.pre_step["guests"] = self._hook
 
     def _obstacle_field(self, res: float = FIELD_RES):
@@ -250,8 +250,18 @@ class GuestCrowd:
         return tuple(self.sim.robot.base_pose())
 
     def _robot_outline_world(self, pose) -> np.ndarray:
+        """The footprint at ``pose``; with what it carries (``held``): the convex hull of both."""
         c, s = math.cos(pose[2]), math.sin(pose[2])
-        return self.outline @ np.array([[c, s], [-s, c]]) + np.array(pose[:2])
+        pts = self.outline @ np.array([[c, s], [-s, c]]) + np.array(pose[:2])
+        for body, local in self.held():
+            (x, y, _), q = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+            c, s = math.cos(yaw := p.getEulerFromQuaternion(q)[2]), math.sin(yaw)
+            pts = np.vstack([pts, np.asarray(local, float) @ np.array([[c, s], [-s, c]]) + (x, y)])
+        if len(pts) == len(self.outline):
+            return pts
+        from scipy.spatial import ConvexHull
+
+        return pts[ConvexHull(pts).vertices]  # counter-clockwise
 
     def forces(self, d_r: np.ndarray, n_r: np.ndarray) -> np.ndarray:
         """The social force (acceleration) on every guest; ``d_r``, ``n_r``: each guest's
@@ -328,18 +338,15 @@ class GuestCrowd:
         self._count_contacts()
 
     def _not_into_robot(self, vel: np.ndarray, d: np.ndarray, n: np.ndarray) -> np.ndarray:
-        """A guest within ``YIELD_M`` of the robot does not walk further towards it (people
-        slide past or stop rather than bump into a machine): the velocity component towards the
-        footprint is removed. A robot that drives into a guest still touches them."""
+        """A guest within ``YIELD_M`` of the robot does not walk further towards it (the velocity
+        component towards the outline is removed); a robot that drives into a guest still touches them."""
         near = d - self.setup.radius < YIELD_M
         towards = np.minimum(0.0, (vel * n).sum(-1))  # negative: towards the robot
         return vel - np.where(near, towards, 0.0)[:, None] * n
 
     def _kept_off_robot(self, old, new, outline, d_old, n_old) -> tuple[np.ndarray, np.ndarray]:
-        """No guest's own step takes it closer than ``YIELD_M`` to the robot (as it stands
-        now): such a step slides along the footprint (its part towards it removed), or, if that
-        still closes in, is not taken. Only the robot's motion can then bring it closer.
-        Returns the positions and their distances to the footprint."""
+        """No guest's own step takes it closer than ``YIELD_M`` to the robot as it stands now: it slides
+        along the outline, or is not taken. Returns the positions and their distances to the outline."""
         r = self.setup.radius
         d_new, _ = polygon_distance(new, outline)
         bad = (d_new - r < YIELD_M) & (d_new < d_old)
@@ -353,8 +360,7 @@ class GuestCrowd:
         return pos, np.where(bad, np.where(ok, d_slide, d_old), d_new)
 
     def _separated(self, pos: np.ndarray) -> np.ndarray:
-        """Bodies do not pass through each other: overlapping guests are pushed apart
-        symmetrically (a position projection, three passes)."""
+        """Overlapping guests pushed apart symmetrically (a position projection, three passes)."""
         r2 = 2 * self.setup.radius
         for _ in range(3):
             dv = pos[:, None, :] - pos[None]
@@ -373,8 +379,9 @@ class GuestCrowd:
         return d - self.setup.radius
 
     def _count_contacts(self) -> None:
-        robot = self.sim.robot.body
-        touching_now = {c[2] for c in p.getContactPoints(bodyA=robot, physicsClientId=self.client)}
+        """Contact episodes of a guest with the robot or what it carries (``held``)."""
+        touching_now = {c[2] for b in (self.sim.robot.body, *(h for h, _ in self.held()))
+                        for c in p.getContactPoints(bodyA=b, physicsClientId=self.client)}
         for i, b in enumerate(self.bodies):
             touching = b in touching_now
             if touching and i not in self._touching:

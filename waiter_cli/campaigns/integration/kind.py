@@ -128,6 +128,11 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf, hooks=None) -> TrialRe
         trial = Trial(ctx, p, conf, sim, scene, nav_map.grid, pipe, log=ArmLog(), map_frame=nav_map.frame,
                       map_surface=nav_map.surface)
         trial.metrics.update(errs)
+        crowd = None
+        if scen.guests is not None:  # people walking (issue 29's busy cafe; their own random stream)
+            from waiter_cli.campaigns.integration.guests import add_guests
+
+            crowd = add_guests(trial)
         try:
             st = scen.robot.start  # where the robot believes it starts (no localisation before the first drive)
             if hooks is not None:
@@ -142,8 +147,14 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf, hooks=None) -> TrialRe
             if trial.carry is not None:
                 trial.carry.__exit__(None, None, None)
             scene.close()
+            if crowd is not None:
+                crowd.detach()
     wall = time.perf_counter() - t0
     out = _result(ctx, p, conf, scen, trial, res, wall)
+    if crowd is not None:
+        from waiter_cli.campaigns.integration.guests import guest_metrics
+
+        out.metrics.update(guest_metrics(crowd, trial))
     stages = [str(s) for s in trial.log.monitor.stage]
     out.metrics["failure_kind"] = "" if out.status == "pass" else \
         integration_kind(out.failure_stage, out.metrics.get("skill_stage", ""), out.metrics, trial.log.metrics, obs, stages)
