@@ -133,3 +133,15 @@ def test_a_trial_among_guests_is_scored_from_ground_truth_and_reproducible():
     assert a["guests"] == 4 and a["guest_contacts"] == 0 and a["min_guest_distance_m"] > 0
     assert a["people_tracked"] >= 1  # the guests were tracked from the LiDAR
     assert rows[0].artifacts["guest_tracks"].shape[1:] == (4, 2)
+
+
+def test_a_guest_whose_route_runs_through_the_standing_robot_walks_round_it_with_room():
+    """The robot's body repels a guest as furniture does (HM95's border potential, beside the
+    person-robot term): a guest walking at the robot's side goes round its front well clear of
+    it, not brushing along it at the no-closer barrier (``YIELD_M``, 0.15 m) as before."""
+    through = {"people": [{"start": {"x": 0.7, "y": 0.4}, "route": [{"x": 0.7, "y": 3.1}], "speed": 1.0}]}
+    with open_client(timestep=1 / 120) as client:
+        sim, crowd = _world(client, _guests(through))
+        sim.step_seconds(6.0)
+        assert crowd.contacts == 0 and crowd.pos[0][1] > 2.3, crowd.pos[0]  # got past the robot (at y 1.75)
+        assert crowd.min_clearance > 0.25, crowd.min_clearance

@@ -14,17 +14,18 @@ pedestrian dynamics", Phys. Rev. E 51, 4282, in its circular form (Helbing, Fark
 
     (v0_i e_i - v_i) / tau                                   (driving to the next waypoint)
   + sum_j A exp((r_i + r_j - d_ij) / B) n_ij w(phi_ij)       (other guests; anisotropy w)
-  + A_r exp((r_i - d_ir) / B_r) n_ir w(phi_ir)               (the robot)
-  + U0 / R exp(-(d_iW - r_i) / R) n_iW                       (furniture and walls)
+  + A_r exp((r_i - d_ir) / B_r) n_ir w(phi_ir)               (the robot as an agent)
+  + U0 / R exp(-(d_iW - r_i) / R) n_iW                       (furniture, walls, the robot's body)
 
 with w(phi) = lam + (1 - lam) (1 + cos phi) / 2 (people react less to what is behind them),
 d_ir, d_iW from the guest's centre to the robot's outline (its footprint, with what it carries:
 ``held``) and to the furniture, speeds capped at 1.3 v0. Parameters: tau 0.5 s, A 2.1 m/s^2,
-B 0.3 m, lam 0.35 (HM95's V0 = 2.1 m^2/s^2, sigma = 0.3 m); the robot A_r 2.66
+B 0.3 m, lam 0.35 (HM95's V0 = 2.1 m^2/s^2, sigma = 0.3 m); the robot as an agent A_r 2.66
 m/s^2, B_r 0.79 m, lam_r 0.59 (the person-robot interaction fitted by Ferrer, Garrell &
 Sanfeliu 2013, "Robot companion: a social-force based approach with human awareness-navigation
-in crowded environments", IROS); obstacles U0 10 m^2/s^2, R 0.2 m (HM95's border potential).
-A repulsion from someone ahead also pushes sideways (``SIDESTEP`` of its
+in crowded environments", IROS); obstacles U0 10 m^2/s^2, R 0.2 m (HM95's border potential;
+the robot's body is one as much as a table is, so nobody brushes past the robot closer than
+past a table's edge). A repulsion from someone ahead also pushes sideways (``SIDESTEP`` of its
 magnitude, to the side the guest's goal lies on, else right), so two people walking at each
 other, or at the robot, pass instead of standing nose to nose (the circular model's deadlock).
 Within ``YIELD_M`` of the robot a guest does not walk further towards it, nor does its own
@@ -293,6 +294,7 @@ class GuestCrowd:
             n = dv / np.maximum(d, 1e-9)[..., None]
             f += repulsion(A * np.exp((2 * r - d) / B), n, LAM)
         f += repulsion((A_ROBOT * np.exp((r - d_r) / B_ROBOT))[:, None], n_r[:, None, :], LAM_ROBOT)
+        f += (U0 / R_OBST * np.exp(-(d_r - r) / R_OBST))[:, None] * n_r  # the robot's body: an obstacle too
         d_o, n_o = self.obstacles_near(self.pos)
         f += (U0 / R_OBST * np.exp(-(d_o - r) / R_OBST))[:, None] * n_o
         return f
