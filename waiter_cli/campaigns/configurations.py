@@ -78,7 +78,9 @@ def check_worlds(configurations: Sequence[Configuration], load, kind: str, place
         where = ("scenario",) if own else ("params", "configurations", i, "scenario")
         if scen.tray is None:
             raise ParamError(where, f"scenario {scen.name!r} has no tray (a {kind} trial picks one up)")
-        if place_table is not None and place_table not in world.tables():
-            raise ParamError(("params", "place", "table"),
-                             f"no table {place_table!r} in world {world.name!r} of configuration {c.name!r} "
+        table = getattr(c, "place_table", "") or place_table  # a configuration's own, else the campaign's
+        if table is not None and table not in world.tables():
+            field = ("params", "configurations", i, "place_table") if getattr(c, "place_table", "") else \
+                ("params", "place", "table")
+            raise ParamError(field, f"no table {table!r} in world {world.name!r} of configuration {c.name!r} "
                              f"(its tables: {', '.join(world.tables()) or 'none'})")

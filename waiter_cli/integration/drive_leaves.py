@@ -23,6 +23,7 @@ from waiter_cli.skills import Failure
 from .geometry import stances
 from .leaves import SkillLeaf, Trial
 from .motion import CarryMonitor, straight
+from .place_stance import PlaceSearch, place_stances
 
 
 def _navigate(leaf: SkillLeaf, goal, belief, held=(), tray_in_base=None):
@@ -200,13 +201,17 @@ class GoToTable(SkillLeaf):
         if t.p.tree.fixed_goal is not None:  # the thesis's GoToTable: a fixed goal, then open loop
             return self._fixed(t, held, belief)
         clear = t.p.manipulation.stance.base_clearance_m  # the base as the pick's stance search checks it
-        st = stances(world, table, (held.tray_in_base[0, 3], held.tray_in_base[1, 3]), t.p.carry.back_m,
-                     belief[:2], t.p.carry.stance_margin_m,
-                     base_free=lambda pose: not t.scene.base_collisions(*pose, clearance=clear))
+        edge = t.p.tree.perceive_surface and t.p.place.dock_to_edge  # the look sees the edge from further back
+        back = t.p.place.look_back_m if edge else t.p.carry.back_m
+        st = place_stances(world, table, (held.tray_in_base[0, 3], held.tray_in_base[1, 3]), back,
+                           belief[:2], t.p.carry.stance_margin_m,
+                           lambda pose: not t.scene.base_collisions(*pose, clearance=clear),
+                           PlaceSearch(com_margin=t.p.place.com_margin_m))
         if not st:
-            return Failure("reach", f"no free stance at {table} for the tray held "
-                           f"{held.tray_in_base[0, 3]:.2f} m ahead")
+            return Failure("reach", f"no free stance at {table} that keeps the tray held "
+                           f"{held.tray_in_base[0, 3]:.2f} m ahead {t.p.place.com_margin_m:.2f} m inside the top")
         self.bb.place_target = st[0].target
+        t.metrics["place_yaw_deg"] = round(float(np.degrees(st[0].pose[2])), 1)
         if t.carry is None:
             start_carry(t)
         est, fail = _navigate(self, st[0].pre, belief, held=carried(t), tray_in_base=held.tray_in_base)
@@ -222,7 +227,11 @@ class GoToTable(SkillLeaf):
 
             self.bb.surface = perceive_surface(t, table, est, self.bb.picked, where=" from the pre-stance")
         t.carry.skip = (table,)  # the tray goes over the table top now
-        belief, fail = _straight(self, est, held=carried(t), speed=t.p.carry.dock_speed, distance=t.p.carry.back_m)
+        dock = back
+        if edge and t.edge is not None and abs(t.edge) <= t.p.place.edge_max_m:  # the stance from the edge seen
+            dock += t.edge
+            est = compose(est, -t.edge, 0.0, 0.0)  # the belief moved so that the edge is where the map has it
+        belief, fail = _straight(self, est, held=carried(t), speed=t.p.carry.dock_speed, distance=dock)
         self.bb.base_belief = belief
         fail = fail or carry_failure(t)
         end_carry(t)

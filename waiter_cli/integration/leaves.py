@@ -45,6 +45,7 @@ class Trial:
     collisions: int = 0
     collided_with: list = field(default_factory=list)
     lost_belief: Any = None  # where the navigator believed it stopped when a drive failed (a retry starts there)
+    edge: Any = None  # the place table's near edge seen from the pre-stance: its offset from the map's (m; .surface)
 
     def phase(self, name: str, seconds: float) -> None:
         self.phases.append((name, round(self.clock, 3), round(self.clock + seconds, 3)))

@@ -37,13 +37,16 @@ def perceive_surface(t, table: str, belief, picked, stream: str = "surface", whe
 
     sim, p = t.sim, t.p
     look = p.place.look
+    if stream == "surface":
+        t.edge = None
     pan0, tilt0 = sim.robot.ptu_angles()
     sim.robot.set_ptu(look.pan, look.tilt)
     sim.step_seconds(p.ptu_settle_s)
     t.phase("look", p.ptu_settle_s)
     cam = DepthCamera(sim.client, sim.scenario.sensors.camera)
     frame = cam.capture(camera_pose_world(sim), t.ctx.rng(f"camera/{stream}"))
-    pts = to_frame(frame.points, shared_kinematics().camera_pose(*sim.robot.ptu_angles()))
+    T_cam = shared_kinematics().camera_pose(*sim.robot.ptu_angles())
+    pts = to_frame(frame.points, T_cam)
     sim.robot.set_ptu(pan0, tilt0)
     # the table's outline from the map, in the base frame the robot believes
     bx, by, byaw = belief
@@ -65,9 +68,66 @@ def perceive_surface(t, table: str, belief, picked, stream: str = "surface", whe
     if plane is None:
         return Failure("surface", f"{table}'s surface not found in the depth cloud{where} ({len(cand)} points over it)")
     z = float(plane.centre[2])
+    if stream == "surface" and p.place.dock_to_edge:  # the pre-stance's look: the docking may follow the edge seen
+        t.edge = near_edge(t, top, belief, pts, z, (frame.depth, T_cam, sim.scenario.sensors.camera))
     mapped = sim.world.surface_height(table)
     t.metrics["surface_err_mm"] = round(1000 * (z - mapped), 2)
     if abs(z - mapped) > p.place.surface_tolerance_m:
         return Failure("surface", f"{table}'s surface seen at {z:.3f} m{where}, the map says {mapped:.3f} m")
     return z
 
+
+
+def near_edge(t, top, belief, pts, z: float, view) -> float | None:
+    """How much further (m, along the heading) the top's near edge is than the map puts it
+    from the believed pose, or None (too little of it seen). Per 2 cm lateral bin the
+    nearest point at the surface's height (within ``place.edge_search_m`` of the map's
+    outline) against the nearest point of the map's outline there; a bin counts only if the
+    camera could see that edge within ``place.edge_max_m`` either way (``view``: the depth
+    image, the camera pose in the base frame, its setup): both ends inside the image and
+    nothing nearer in front of them (the held tray and the arms hide the edge behind them).
+    The median over the bins is the answer. The row's ``edge_dx_mm``, ``edge_bins``;
+    ``edge_truth_dx_mm``: the belief's true error along the heading (scoring only)."""
+    from waiter_cli.sim.camera import intrinsics
+
+    p = t.p.place
+    bx, by, byaw = belief
+    c, s = math.cos(byaw), math.sin(byaw)
+    at = pts[np.abs(pts[:, 2] - z) < 0.008]
+    wx, wy = bx + c * at[:, 0] - s * at[:, 1], by + s * at[:, 0] + c * at[:, 1]
+    at = at[top.distance(np.stack([wx, wy], axis=1)) <= p.edge_search_m]
+    rim = top.boundary(720)
+    ex, ey = rim[:, 0] - bx, rim[:, 1] - by
+    rim = np.stack([c * ex + s * ey, -s * ex + c * ey], axis=1)  # the map's outline in the believed base frame
+    depth, T_cam, setup = view
+    K = intrinsics(setup.width, setup.height, setup.hfov)
+    T_inv = np.linalg.inv(T_cam)
+
+    def visible(x: float, y: float) -> bool:
+        q = T_inv @ np.array([x, y, z, 1.0])
+        if q[2] <= 0.1:
+            return False
+        u, v = K[0, 0] * q[0] / q[2] + K[0, 2], K[1, 1] * q[1] / q[2] + K[1, 2]
+        if not (8 <= u < setup.width - 8 and 8 <= v < setup.height - 8):
+            return False
+        patch = depth[int(v) - 2:int(v) + 3, int(u) - 2:int(u) + 3]
+        seen = patch[np.isfinite(patch)]  # a shadow (no depth) may be the held tray's
+        return bool(len(seen) >= patch.size // 2 and np.all(seen > q[2] - 0.03))  # nothing in front of it
+
+    diffs = []
+    for lo in np.arange(-0.6, 0.6, 0.02):
+        seen = at[(at[:, 1] >= lo) & (at[:, 1] < lo + 0.02), 0]
+        mapped = rim[(rim[:, 1] >= lo) & (rim[:, 1] < lo + 0.02), 0]
+        if len(seen) < 5 or not len(mapped):
+            continue
+        x0, y0 = float(np.min(mapped)), lo + 0.01
+        if visible(x0 - p.edge_max_m, y0) and visible(x0 + p.edge_max_m, y0):
+            diffs.append(float(np.min(seen)) - x0)
+    t.metrics["edge_bins"] = len(diffs)
+    T = t.sim.base_matrix()  # scoring only: the true along-heading error of the belief
+    t.metrics["edge_truth_dx_mm"] = round(1000 * (c * (bx - T[0, 3]) + s * (by - T[1, 3])), 1)
+    if len(diffs) < 3:
+        return None
+    dx = float(np.median(diffs))
+    t.metrics["edge_dx_mm"] = round(1000 * dx, 1)
+    return dx

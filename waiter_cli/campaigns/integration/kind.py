@@ -116,6 +116,8 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf, hooks=None) -> TrialRe
     from waiter_cli.sim.world import build_world
 
     scen, world = ctx.resolved.scenario_for(conf.scenario)
+    if getattr(conf, "place_table", ""):  # the configuration's own place table
+        p = p.model_copy(update={"place": p.place.model_copy(update={"table": conf.place_table})})
     nav_map = load_nav_map(p.map, world)
     pipe = PerceptionParams.model_validate(p.pipelines[conf.name])
     t0 = time.perf_counter()

@@ -40,6 +40,7 @@ from waiter_cli.navigation.navparams import NavParams
 
 class IntegrationConfiguration(Configuration):
     go_to_tray_table: bool = Field(False, description="drive to the tray table first (GoToTrayTable)")
+    place_table: str = Field("", description="the table this configuration puts the tray on (empty: params.place.table)")
 
 
 class TreeParams(Strict):
@@ -85,6 +86,15 @@ class PlaceParams(Strict):
     table: str = Field("serving_table", description="the world's table the tray is put on")
     look: LookAt = LookAt(pan=0.0, tilt=-0.8)
     surface_tolerance_m: float = Field(0.02, gt=0, description="perceived surface vs the map's height")
+    com_margin_m: float = Field(0.06, ge=0, description="the tray's centre at least this inside the top's "
+                                "outline (it may overhang the edge; integration/place_stance.py)")
+    dock_to_edge: bool = Field(False, description="the docking distance corrected by the top's near edge seen "
+                               "from look_back_m (integration/surface.near_edge; off: measured 15-27 mm off under "
+                               "the default calibration errors, the localisation 1.5 mm; docs/serving.md)")
+    look_back_m: float = Field(0.5, gt=0, description="with dock_to_edge: the navigation goal this far behind the "
+                               "stance, where the look sees the near edge beyond the held tray (else carry.back_m)")
+    edge_search_m: float = Field(0.12, gt=0, description="the edge's points within this of the map's outline")
+    edge_max_m: float = Field(0.08, gt=0, description="a larger correction is not trusted (none is made)")
 
 
 class IntegrationParams(Strict):
