@@ -42,6 +42,20 @@ def test_the_carry_respects_the_drinks_unless_told_not_to():
     assert empty.nav.acc_x == 2.0
 
 
+def test_the_thesis_profile_runs_integrations_thesis_tree_and_its_fixed_goal_only_at_its_table():
+    """Serving's thesis profile takes what integration's thesis tree changes (hard-coded handles,
+    a Pick that answers success, the fixed goal); a shift's order to another table has no goal."""
+    from waiter_cli.integration.shift import order_tree
+
+    thesis = get_kind("integration").make_params("thesis", {}, None, _load)
+    serving = _params("thesis")
+    assert serving.manipulation.thesis == thesis.manipulation.thesis
+    assert serving.tree.fixed_goal == thesis.tree.fixed_goal and serving.tree.fixed_goal is not None
+    assert _params("default").tree.fixed_goal is None
+    assert order_tree(serving.tree, "serving_table", "serving_table").fixed_goal == serving.tree.fixed_goal
+    assert order_tree(serving.tree, "serving_table", "guest_table_1").fixed_goal is None
+
+
 def test_the_shift_tree_serves_every_order_with_a_retry_and_a_fallback():
     from waiter_cli.integration.leaves import Trial
     from waiter_cli.integration.shift import OrderFailed, build_shift

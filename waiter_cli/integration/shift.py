@@ -64,10 +64,18 @@ class OrderStreams:
         return getattr(self._ctx, name)
 
 
+def order_tree(tree, goal_table: str, table: str):
+    """The tree's parameters for an order to ``table``: the thesis tree's fixed GoToTable goal is
+    in front of the campaign's place table (``goal_table``) only, so an order to another table
+    goes to the stance GoToTable finds there (the thesis had no goal for it)."""
+    return tree if table == goal_table or tree.fixed_goal is None else tree.model_copy(update={"fixed_goal": None})
+
+
 class SetOrder(SkillLeaf):
     def __init__(self, name, trial, rec: OrderRecord, hooks, ctx0):
         super().__init__(name, trial)
         self.rec, self.hooks, self.ctx0 = rec, hooks, ctx0
+        self.tree0, self.goal_table = trial.p.tree, trial.p.place.table  # a fixed goal is the campaign table's
 
     def act(self):
         from waiter_cli.integration.spill import SpillMonitor
@@ -76,7 +84,8 @@ class SetOrder(SkillLeaf):
 
         t, rec = self.trial, self.rec
         t.ctx = self.ctx0 if rec.index == 0 else OrderStreams(self.ctx0, rec.index)
-        t.p = t.p.model_copy(update={"place": t.p.place.model_copy(update={"table": rec.table})})
+        t.p = t.p.model_copy(update={"place": t.p.place.model_copy(update={"table": rec.table}),
+                                     "tree": order_tree(self.tree0, self.goal_table, rec.table)})
         rec.sample0 = len(t.samples["t"])
         counter = t.sim.scenario.tray.table
         if rec.index > 0 and not on_table(t.sim, counter):

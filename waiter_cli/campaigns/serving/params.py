@@ -20,6 +20,7 @@ from typing import Any, Literal
 from pydantic import Field
 
 from waiter_cli.campaigns.configurations import check_worlds, with_overrides
+from waiter_cli.campaigns.integration.params import MANIPULATION_OVERRIDES
 from waiter_cli.campaigns.integration.params import PROFILES as INTEGRATION_PROFILES
 from waiter_cli.campaigns.integration.params import IntegrationConfiguration, IntegrationParams
 from waiter_cli.campaigns.perception.params import configuration_pipelines
@@ -67,9 +68,12 @@ PROFILES: dict[str, dict[str, Any]] = {
 
 
 def make_params(profile: str, overrides: dict[str, Any], load) -> ServingParams:
-    """As ``integration``'s: the profile, its manipulation profile, the campaign's ``params``."""
+    """As ``integration``'s: the profile, its manipulation profile, what integration's tree changes
+    in it (``MANIPULATION_OVERRIDES``: the thesis's hard-coded handles, a Pick that answers success,
+    the fixed GoToTable goal in front of the serving table), the campaign's ``params``."""
     base = deep_merge(copy.deepcopy(PROFILES[profile]), {"manipulation": manipulation_profile(profile),
                                                          "configurations": DEFAULT_CONFIGURATIONS})
+    base = deep_merge(base, copy.deepcopy(MANIPULATION_OVERRIDES.get(profile, {})))
     params = ServingParams.model_validate(with_overrides(base, overrides))
     check_worlds(params.configurations, load, "serving", params.place.table)
     for c in params.configurations:
