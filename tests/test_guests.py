@@ -145,3 +145,10 @@ def test_a_guest_whose_route_runs_through_the_standing_robot_walks_round_it_with
         sim.step_seconds(6.0)
         assert crowd.contacts == 0 and crowd.pos[0][1] > 2.3, crowd.pos[0]  # got past the robot (at y 1.75)
         assert crowd.min_clearance > 0.25, crowd.min_clearance
+
+
+def test_a_guests_block_of_no_guests_runs_and_scores_nothing():
+    with open_client(timestep=1 / 120) as client:
+        sim, crowd = _world(client, _guests({"count": 0}))
+        sim.step_seconds(0.5)
+        assert crowd.n == 0 and crowd.track_array().shape == (1, 0, 2) and crowd.contacts == 0

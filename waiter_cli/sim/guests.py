@@ -397,4 +397,4 @@ class GuestCrowd:
 
     def track_array(self, every: int = 2) -> np.ndarray:
         """(T, n, 2) guest positions every ``every`` updates (for plots)."""
-        return np.array(self.tracks[::every], dtype=np.float32).reshape(-1, self.n, 2)
+        return np.array(self.tracks[::every], dtype=np.float32).reshape(len(self.tracks[::every]), self.n, 2)
