@@ -6,7 +6,8 @@
 # The expectations are the thesis's results (see suites/thesis.yaml): do the thesis's methods,
 # rebuilt here, do at least as well as they did on Phoebe?
 # Table 6 runs under the thesis's conditions (campaigns/manipulation_thesis.yaml: 0.57 m,
-# facing the tray, careful placement, a table-only planning scene); Table 9 with the thesis's tree.
+# facing the tray, careful placement, the thesis's tables and octomap); Table 9 with the thesis's tree
+# in the same scene (campaigns/integration_thesis.yaml).
 name: thesis-profiles
 description: thesis Tables 5-9 with the thesis's profiles (thesis, fast)
 campaigns:
@@ -37,7 +38,7 @@ campaigns:
       - "configuration == 'goal too close to the wall': pass_rate == 1"
       - "configuration == 'path too close to the table edge': pass_rate >= 0.6"
       - "configuration == 'obstacle added in the path': pass_rate >= 0.8"
-  - campaign: integration                 # Table 9: 14/20
+  - campaign: integration_thesis          # Table 9: 14/20, in the thesis's scene (campaigns/integration_thesis.yaml)
     profile: thesis
     expect:
       - pass_rate >= 0.7

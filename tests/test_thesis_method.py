@@ -62,6 +62,7 @@ params:
     stages = [str(s) for s in arts["stage"]]
     assert stages[0] == "home" and "pregrasp" in stages and "approach" in stages  # home pose first
     assert row["ik_tries"] >= 1 and row["pregrasp_q"]
+    assert row["octomap_cells_max"] > 0  # the planning scene held the camera's octomap (sim/octomap.py)
     assert 0.0 <= row["cart_fraction_approach_r"] <= 1.0
     assert row["approach_depth_r_mm"] in (52.5,) or 50.5 <= row["approach_depth_r_mm"] <= 53.5
     if row["status"] == "pass":

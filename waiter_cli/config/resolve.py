@@ -103,6 +103,14 @@ def load_scenario(ref: str | dict, origin: Path, lines: dict | None = None) -> t
             line = f":{lines[key]}" if lines and key in lines else ""
             raise UserError(f"{path}{line}: {'.'.join(key)}: world {world.name!r} has no object "
                             f"{scenario.tray.table!r} (its tables: {', '.join(world.tables()) or 'none'})") from None
+    for name, height in scenario.table_heights.items():
+        try:
+            world = world.with_surface_height(name, height)
+        except (KeyError, ValueError) as exc:
+            what = f"world {world.name!r} has no table {name!r} (its tables: {', '.join(world.tables())})" \
+                if isinstance(exc, KeyError) else str(exc)
+            raise UserError(f"{path}: table_heights.{name}: {what}") from None
+    if scenario.tray is not None:
         if scenario.tray.table_height is not None:
             try:
                 world = world.with_surface_height(scenario.tray.table, scenario.tray.table_height)

@@ -277,10 +277,24 @@ class Scenario(Strict):
     errors: ErrorBudget = Field(default_factory=ErrorBudget, description=(
         "calibration and actuation errors of the real robot (config/errors.py), applied when the profile says"))
     guests: Guests | None = Field(None, description="people walking in the world (none by default)")
+    table_heights: dict[str, float] = Field(default_factory=dict, description=(
+        "surface heights (m) of named world tables in this scenario instead of their table types' (e.g. the "
+        "thesis's Gazebo tables, scenarios/cafe_thesis_gazebo.yaml); tray.table_height, if set, wins for the "
+        "tray's table"))
+
+    @field_validator("table_heights")
+    @classmethod
+    def _heights_in_range(cls, v):
+        for name, h in v.items():
+            if not 0.2 < h <= 1.5:
+                raise ValueError(f"{name}: expected a surface height in (0.2, 1.5] m, got {h}")
+        return v
 
     @model_serializer(mode="wrap")
     def _no_guests_left_out(self, handler):
         out = handler(self)
         if self.guests is None and isinstance(out, dict):
             out.pop("guests", None)  # scenarios without guests dump (and fingerprint) as before
+        if not self.table_heights and isinstance(out, dict):
+            out.pop("table_heights", None)  # likewise scenarios that keep their tables
         return out

@@ -212,6 +212,12 @@ class ThesisMethodParams(Strict):
         "right handle instead of the perceived one (scoring-side ground truth; never in a shipped profile)"))
     pick_reports_success: bool = Field(False, description=(
         "the integration tree's Pick answers success even where the pick failed (ManipulaitonServers.py; Table 9)"))
+    octomap: bool = Field(False, description=(
+        "plan in a scene holding an octomap of the depth camera's cloud, updated before every goal sampling and "
+        "joint-space plan (sim/octomap.py; the thesis's MoveIt: sensors_3d.yaml, thesis_method.md 'Planning scene')"))
+    octomap_resolution: float = Field(0.025, gt=0, description="cell size (m): sensor_manager.launch.xml octomap_resolution")
+    octomap_padding: float = Field(0.1, ge=0, description="self filter (m): sensors_3d.yaml padding_offset 0.1, scale 1.0")
+    octomap_range: float = Field(3.5, gt=0, description="points farther from the camera are left out: sensors_3d.yaml max_range")
 
 
 class ManipulationParams(Strict):
@@ -248,7 +254,7 @@ PROFILES: dict[str, dict[str, Any]] = {
         "method": "thesis",  # the thesis's sequence step by step (thesis_method.md)
         "robot_model": "phoebe_thesis",  # its left arm an unreflected copy of the right (thesis_method.md "The robot model")
         "align": False,  # the robot where it was put, 0.57 m from the tray (thesis.txt ~850, ~884)
-        "planning_scene": "table",  # "No extra obstacle ... except the table" (thesis 5.3); its octomap is not built
+        "planning_scene": "table",  # "No extra obstacle ... except the table" (thesis 5.3), plus the octomap below
         "grasps": {"search": False, "min_joint_margin": 0.0, "ik_select": "first"},  # MoveIt checks the joint limits, no margin
         "mirror": "strict",  # the left arm always the joint mirror (get_dual_trajectory)
         "follow_tray_yaw": False,  # the fixed orientation (goto_pre_grasp)
@@ -264,6 +270,8 @@ PROFILES: dict[str, dict[str, Any]] = {
         # unequal arm motion was judged by eye in the thesis; 5 deg of tray tilt: waiter's documented
         # choice for the thesis profile (docs/fidelity.md, Table 6), the hit and drop tolerances waiter's
         "tolerances": {"tilt_deg": 5.0},
+        # MoveIt's octomap of the Xtion cloud in the planning scene (thesis_method.md "Planning scene")
+        "thesis": {"octomap": True},
     },
 }
 

@@ -34,6 +34,7 @@ from waiter_cli.manipulation.thesis_ik import cartesian_kdl, euler_sxyz, sample_
 from waiter_cli.sim.arm_exec import PeakProbe
 
 HOME = np.zeros(7)
+ARM_BODY_M = 0.15  # beyond an arm's reach (shoulder to end effector): its fingers, link radii, the octomap cell
 START_BOUNDS_RAD = 0.05  # MoveIt's default start_state_max_bounds_error (FixStartStateBounds)
 
 
@@ -53,13 +54,47 @@ class ThesisPickPlace(PickPlace):
             out.append(np.where(near, np.clip(q, arm.lower, arm.upper), q))
         return out[0], out[1]
 
+    def _see(self) -> None:
+        """One update of the planning scene's octomap (``thesis.octomap``; thesis_method.md "Planning
+        scene", sim/octomap.py): the depth camera's cloud as it is now, self-filtered at the measured
+        joints. Skipped when nothing moved since the last update of this scene."""
+        tp = self.p.thesis
+        octo = getattr(self, "_octo", None)
+        if not tp.octomap or (octo is not None and octo.scene is self.scene and not getattr(self, "_moved", True)):
+            return
+        from waiter_cli.kinematics.phoebe import shared_kinematics
+        from waiter_cli.sim.camera import DepthCamera, camera_pose_world, to_frame
+        from waiter_cli.sim.octomap import Octomap, cells, off_tables
+
+        t0 = time.perf_counter()
+        if octo is None or octo.scene is not self.scene:
+            octo = self._octo = Octomap(self.scene, tp.octomap_resolution, tp.octomap_padding)
+        T_cam = shared_kinematics().camera_pose(*self.sim.robot.ptu_angles())
+        frame = DepthCamera(self.sim.client, self.sim.scenario.sensors.camera).capture(camera_pose_world(self.sim), self.rng)
+        q_r, q_l = self._now()
+        pts = to_frame(frame.points, T_cam)
+        tables = [n for n in self.scene.obstacles if n in self.sim.world.tables()]  # held as boxes already
+        pts = off_tables(pts, self.sim.world, tables, self.scene.T_world_base, tp.octomap_resolution / 2)
+        c = cells(pts, tp.octomap_resolution, tp.octomap_range, T_cam[:3, 3])
+        # only cells an arm can touch (its reach from the shoulder plus ARM_BODY_M of links and fingers):
+        # leaving out the rest changes no collision check, and keeps each check cheap
+        reach = max(self.ar.reach, self.al.reach) + ARM_BODY_M
+        c = c[np.minimum(np.linalg.norm(c - self.ar.shoulder, axis=1), np.linalg.norm(c - self.al.shoulder, axis=1))
+              <= reach]
+        n = octo.update(c, q_r, q_l)
+        self._moved = False
+        self.m["octomap_cells_max"] = max(int(self.m.get("octomap_cells_max", 0)), n)
+        self.m["octomap_s"] = round(float(self.m.get("octomap_s", 0.0)) + time.perf_counter() - t0, 4)
+
     def _run(self, path14, stage, cartesian, probe=None):
+        self._moved = True
         t0 = time.perf_counter()
         self.ex.follow(self._traj(path14, cartesian), stage, settle_s=self.p.thesis.settle_s, probe=probe)
         self.m["exec_s"] += time.perf_counter() - t0
 
     def _joint_move(self, q_r1, q_l1, what: str, stage: str) -> None:
         """A joint-space plan of both arms from the measured joints to (q_r1, q_l1), executed."""
+        self._see()
         q_r0, q_l0 = self._now()
         path = self._plan(q_r0, q_l0, np.asarray(q_r1, float), np.asarray(q_l1, float), what)
         self._run(path, stage, False)
@@ -113,6 +148,7 @@ class ThesisPickPlace(PickPlace):
         # 1. both_home
         self._joint_move(HOME, HOME, "both_home", "home")
         # 2. the fixed pre-grasp: random-seeded IK goal, mirrored, one plan of both arms
+        self._see()  # the octomap as the goal sampler finds it
         t0 = time.perf_counter()
         T_pre = K.pose(euler_sxyz(*tp.grasp_euler), np.asarray(tp.pregrasp_point, float))
         check = self.scene.checker("mirror")  # the right goal with the mirrored left (the dual-arm goal)
@@ -179,6 +215,7 @@ class ThesisPickPlace(PickPlace):
         self.ex_table = table
         probe = PeakProbe(self.ex)
         q_r, q_l = self._mirrored_end(-seq.place_m, "place")
+        self._see()
         q_r0, q_l0 = self._now()
         path = self._plan(q_r0, q_l0, q_r, q_l, "place")
         self._run(path, "place", False, probe)
