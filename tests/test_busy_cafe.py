@@ -79,3 +79,10 @@ def test_a_trial_in_the_busy_cafe_has_the_guest_metrics_and_is_reproducible(tmp_
     assert rows[0].failure_stage == "DetectHandles"
     assert a["guests"] == 2 and a["guest_contacts"] == 0 and a["min_guest_distance_m"] > 0
     assert rows[0].metrics["intrusion_s"] >= 0 and "stops" in a
+    arts = rows[0].artifacts  # the tracks for the report's plot (map frame)
+    assert arts["guest_tracks"].shape[1:] == (2, 2) and len(arts["robot_track"]) == len(arts["guest_tracks"])
+    np.savez(tmp_path / "trial_0000.npz", **arts)
+    from waiter_cli.campaigns.navigation.guests_report import guest_tracks_plot
+
+    png = guest_tracks_plot([{**a, "trial": 0, "status": rows[0].status}], tmp_path, {}, tmp_path)
+    assert png is not None and png.stat().st_size > 1000

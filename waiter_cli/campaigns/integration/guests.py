@@ -40,3 +40,11 @@ def guest_metrics(crowd, trial) -> dict:
         people_tracks = trial.metrics.get("people_tracked", 0)
 
     return nav_metrics(crowd, _Drives, None)
+
+
+def guest_artifacts(crowd, trial) -> dict:
+    """The guests' and the robot's true tracks in the map frame, for the report's plot."""
+    from waiter_cli.campaigns.navigation.crowd import guest_tracks
+    from waiter_cli.navigation.mapframe import MapFrame
+
+    return guest_tracks(crowd, trial.map_frame or MapFrame())

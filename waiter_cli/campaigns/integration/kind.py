@@ -154,9 +154,11 @@ def _trial(ctx: TrialContext, p: IntegrationParams, conf, hooks=None) -> TrialRe
     wall = time.perf_counter() - t0
     out = _result(ctx, p, conf, scen, trial, res, wall)
     if crowd is not None:
-        from waiter_cli.campaigns.integration.guests import guest_metrics
+        from waiter_cli.campaigns.integration.guests import guest_artifacts, guest_metrics
 
         out.metrics.update(guest_metrics(crowd, trial))
+        if p.artifacts:
+            out.artifacts.update(guest_artifacts(crowd, trial))
     stages = [str(s) for s in trial.log.monitor.stage]
     out.metrics["failure_kind"] = "" if out.status == "pass" else \
         integration_kind(out.failure_stage, out.metrics.get("skill_stage", ""), out.metrics, trial.log.metrics, obs, stages)

@@ -194,6 +194,10 @@ def integration_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts
     (out_dir / "bt_trees.json").write_text(json.dumps(trees, indent=1))
     paths = [_map_plot(plt, rows, loaded, resolved, out_dir), _tilt_plot(plt, rows, loaded, out_dir),
              _failures_plot(plt, rows, out_dir)]
+    if any(r.get("guests") for r in rows):  # guests walked (issue 29's busy cafe): their tracks
+        from waiter_cli.campaigns.navigation.guests_report import guest_tracks_plot
+
+        paths.append(guest_tracks_plot(rows, out_dir, resolved, artifacts_dir))
     return [p for p in paths if p is not None]
 
 

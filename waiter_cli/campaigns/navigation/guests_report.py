@@ -103,9 +103,17 @@ def _furniture(resolved: dict) -> list[np.ndarray]:
 def guest_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> list[Path]:
     """The paths plot of the navigation kinds, and the tracks of one trial per configuration."""
     from waiter_cli.campaigns.navigation.report import nav_plots
-    from waiter_cli.report.figures import pyplot, save_figure
 
     written = nav_plots(rows, out_dir, resolved, artifacts_dir, scatter=False)
+    tracks = guest_tracks_plot(rows, out_dir, resolved, artifacts_dir)
+    return written + ([tracks] if tracks is not None else [])
+
+
+def guest_tracks_plot(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: Path) -> Path | None:
+    """``guest_tracks.png``: the robot's and the guests' true tracks of the first kept trial of
+    each configuration (artifacts ``guest_tracks``, ``robot_track``; None if there are none)."""
+    from waiter_cli.report.figures import pyplot, save_figure
+
     d = Path(artifacts_dir)
     firsts: dict[str, tuple[dict, object]] = {}
     for r in rows:
@@ -117,7 +125,7 @@ def guest_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: 
         if "guest_tracks" in a.files:
             firsts[name] = (r, a)
     if not firsts:
-        return written
+        return None
     plt = pyplot()
     outlines = _furniture(resolved)
     n = len(firsts)
@@ -137,7 +145,7 @@ def guest_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: 
             ax.plot(r["goal_x"], r["goal_y"], "r*", ms=8)
         ax.set_aspect("equal")
         closest = num(r.get("min_guest_distance_m"))
-        ax.set_title(f"{name}\ntrial {r['trial']}: {r.get('outcome', '')}"
+        ax.set_title(f"{name}\ntrial {r['trial']}: {r.get('outcome') or r.get('status', '')}"
                      + (f", closest {closest:.2f} m" if closest is not None else ""), fontsize=7)
         for outline in outlines:
             ax.plot(*outline.T, color="tab:brown", lw=0.6)
@@ -146,5 +154,4 @@ def guest_plots(rows: list[dict], out_dir: Path, resolved: dict, artifacts_dir: 
         ax.axis("off")
     fig.suptitle("robot (black) and guests' true tracks, map frame; dots: where the guests were at the end",
                  fontsize=8)
-    written.append(save_figure(fig, Path(out_dir) / "guest_tracks.png"))
-    return written
+    return save_figure(fig, Path(out_dir) / "guest_tracks.png")
