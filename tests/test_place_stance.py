@@ -111,3 +111,63 @@ def test_a_configurations_place_table_not_in_its_world_is_one_line_exit_2(tmp_pa
     assert r.returncode == 2
     lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and "params.configurations.3.place_table" in lines[0] and "bar_table" in lines[0]
+
+
+def test_a_lower_place_table_makes_the_pick_check_the_lowering_deeper():
+    """The arms' reach down is the held grasp's wherever the base stands: picking from the 0.75 m
+    counter for a 0.72 m round table checks the place's lowering 3 cm deeper; the cafe's
+    serving table (as high as the tray table) leaves the parameters as they are."""
+    from types import SimpleNamespace
+
+    from waiter_cli.campaigns.registry import get_kind
+    from waiter_cli.integration.leaves import for_place
+
+    def load(ref):
+        return load_scenario(ref, HERE / "x")
+
+    p = get_kind("integration").make_params("default", {}, None, load)
+    for scen_name, table, below in (("bistro", "round_table_2", 0.03), ("integration", "serving_table", 0.0)):
+        scen, world = load(scen_name)
+        place = p.place.model_copy(update={"table": table})
+        t = SimpleNamespace(p=p.model_copy(update={"place": place}), sim=SimpleNamespace(world=world, scenario=scen))
+        mp = for_place(t)
+        assert mp.sequence.place_below_m == pytest.approx(below)
+        assert (mp is p.manipulation) == (below == 0.0)
+
+
+def test_the_sequence_check_refuses_a_grasp_that_cannot_lower_the_tray_onto_a_far_lower_table():
+    """At the stance found for a place on the same table, the same grasp check with the place's
+    table 0.4 m lower fails on the place's lowering (the arms cannot reach down that far)."""
+    from test_manip_sim import _scene  # tests/ is on sys.path
+
+    from waiter_cli.manipulation import grasps as G
+    from waiter_cli.manipulation import stance as S
+    from waiter_cli.manipulation.params import ManipulationParams
+    from waiter_cli.sim.client import open_client
+    from waiter_cli.sim.planning_scene import PlanningScene
+    from waiter_cli.sim.world import build_world
+    from waiter_cli.skills import Failure
+
+    scen, world = _scene()
+    st = scen.robot.start
+    start = (st.x, st.y, st.yaw)
+    p = ManipulationParams()
+    p = p.model_copy(update={"stance": p.stance.model_copy(update={"robust": False})})  # one stance is enough here
+    deep = p.model_copy(update={"sequence": p.sequence.model_copy(update={"place_below_m": 0.4})})
+    with open_client() as client:
+        sim = build_world(client, scen, world, None)
+        h = sim.handles_in_base()
+        ps = PlanningScene(world, start)
+        try:
+            a = S.search(ps, p, np.random.default_rng(3), sim.tray_model, h["right"], h["left"], start)
+            assert not isinstance(a, Failure), a
+            ps.set_base_pose(*S.compose(start, a.dx, a.dy, a.dyaw))
+            right, left = (S.in_frame(h[k], a.dx, a.dy, a.dyaw) for k in ("right", "left"))
+            checks = {}
+            for name, params in (("same", p), ("deep", deep)):
+                checker = G.SequenceChecker(ps, params, np.random.default_rng(3), eef_step=p.stance.cartesian_step_m)
+                checks[name], _ = G.search(checker, sim.tray_model, right, left, p.stance.ik_tries)
+        finally:
+            ps.close()
+    assert checks["same"].ok, checks["same"].reason
+    assert not checks["deep"].ok  # only place_below_m differs

@@ -103,6 +103,18 @@ class SkillLeaf(py_trees.behaviour.Behaviour):
         raise NotImplementedError
 
 
+def for_place(t: Trial):
+    """The manipulation parameters for picking the tray that goes to ``params.place.table``: a
+    table lower than the tray's (the map's heights) makes the stance and grasp searches check
+    the place's lowering that much deeper (``sequence.place_below_m``; the arms' reach down
+    is the held grasp's, wherever the base then stands)."""
+    mp, world = t.p.manipulation, t.sim.world
+    below = world.surface_height(t.sim.scenario.tray.table) - world.surface_height(t.p.place.table)
+    if below <= 0:
+        return mp
+    return mp.model_copy(update={"sequence": mp.sequence.model_copy(update={"place_below_m": round(below, 4)})})
+
+
 class Look(SkillLeaf):
     """Point the PTU (LookAtTheTray, LookUp) and let it settle."""
 
@@ -167,7 +179,7 @@ class AlignBase(SkillLeaf):
             return s if failed(s) else (np.asarray(s.estimate.right, float), np.asarray(s.estimate.left, float))
 
         t.scene.set_base_pose(*self.bb.base_belief)  # the skill checks the swept poses from here
-        res = align(t.sim, t.scene, t.p.manipulation, t.ctx.rng("align"), right, left, self.bb.base_belief, look,
+        res = align(t.sim, t.scene, for_place(t), t.ctx.rng("align"), right, left, self.bb.base_belief, look,
                     t.log)
         m = t.log.metrics  # the drive's simulated seconds and each re-look's PTU settle
         t.phase("align", float(m.get("align_s", 0.0)) + looks[0] * t.p.ptu_settle_s)
@@ -200,7 +212,7 @@ class PickTray(SkillLeaf):
         t.scene.set_base_pose(*self.bb.base_belief)
         t0 = t.clock
         n0 = len(t.log.monitor.t)
-        res = pick(t.sim, t.scene, t.p.manipulation, t.ctx.rng("ik"), right, left, t.log, self.bb.q_seed)
+        res = pick(t.sim, t.scene, for_place(t), t.ctx.rng("ik"), right, left, t.log, self.bb.q_seed)
         _copy_arm_samples(t, n0, t0, "pick")
         t.phase("pick", float(t.log.metrics.get("sim_time_s", 0.0)))
         if failed(res):

@@ -270,10 +270,12 @@ class SequenceChecker:
             path, why = self._line(a, b, d_r, d_l, mirrored, what)
             if path is None:
                 return fail(4, "cartesian_path", why)
-            if what == "place" and seq.place_until_contact and seq.place_overtravel_m > 0:
+            deeper_m = (seq.place_overtravel_m if seq.place_until_contact else 0.0) + seq.place_below_m
+            if what == "place" and deeper_m > 0:
                 # the guarded lowering is planned place_overtravel_m deeper (it stops at the
-                # table): that end must be reachable too; the retreat starts at the table
-                ext = np.array([0.0, 0.0, -seq.place_overtravel_m])
+                # table), onto a table place_below_m lower than this one: that end must be
+                # reachable too; the retreat is checked from this table's height
+                ext = np.array([0.0, 0.0, -deeper_m])
                 deeper, why = self._line(path[-1, :7], path[-1, 7:], ext, ext, mirrored, "place (overtravel)")
                 if deeper is None:
                     return fail(4, "cartesian_path", why)

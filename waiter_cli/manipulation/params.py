@@ -67,6 +67,9 @@ class SequenceParams(Strict):
     place_m: float = Field(0.075, description="lowering from the hold (checked by the grasp search; = lift_m: back to the table)")
     place_overtravel_m: float = Field(0.008, ge=0, description=(
         "place_until_contact: how much further the guarded lowering may go to find the table (grasp sag)"))
+    place_below_m: float = Field(0.0, ge=0, description=(
+        "the place's table this much lower than the pick's: the grasp search checks the lowering that much "
+        "deeper (integration sets it from the map's heights)"))
     place_until_contact: bool = Field(True, description="stop the lowering when the table takes the tray's weight")
     place_contact_frac: float = Field(0.5, gt=0, le=1, description="share of the tray's weight on the table that ends the lowering")
     retreat_m: float = 0.054
