@@ -149,23 +149,23 @@
   </joint>
   <link name="right_arm_gripper_finger1_link">
     <inertial><origin xyz="-0.001 0 0" /><mass value="0.02" /><inertia ixx="2.26833e-06" ixy="0" ixz="0" iyy="1.76833e-06" iyz="0" izz="8.33333e-07" /></inertial>
-    <visual><origin xyz="-0.001 0 0" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry><material name="orange" /></visual>
-    <collision><origin xyz="-0.001 0 0" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry></collision>
+    <visual><origin xyz="0 0.007 0.02" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry><material name="orange" /></visual>
+    <collision><origin xyz="0 0.007 0.02" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry></collision>
     <contact><lateral_friction value="1.5" /></contact>
   </link>
   <joint name="right_arm_gripper_finger1_joint" type="prismatic">
     <parent link="right_arm_wrist_roll_link" /><child link="right_arm_gripper_finger1_link" /><origin xyz="-0.01331 0.00485 0.077225" rpy="0 0 0" />
-    <axis xyz="1 0 0" /><limit lower="-0.011" upper="0.0075" effort="20" velocity="0.05" /><dynamics damping="0.1" friction="0" />
+    <axis xyz="1 0 0" /><limit lower="-0.008" upper="0.008" effort="20" velocity="0.05" /><dynamics damping="0.1" friction="0" />
   </joint>
   <link name="right_arm_gripper_finger2_link">
     <inertial><origin xyz="0.001 0 0" /><mass value="0.02" /><inertia ixx="2.26833e-06" ixy="0" ixz="0" iyy="1.76833e-06" iyz="0" izz="8.33333e-07" /></inertial>
-    <visual><origin xyz="0.001 0 0" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry><material name="orange" /></visual>
-    <collision><origin xyz="0.001 0 0" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry></collision>
+    <visual><origin xyz="0 0.007 0.02" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry><material name="orange" /></visual>
+    <collision><origin xyz="0 0.007 0.02" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry></collision>
     <contact><lateral_friction value="1.5" /></contact>
   </link>
   <joint name="right_arm_gripper_finger2_joint" type="prismatic">
     <parent link="right_arm_wrist_roll_link" /><child link="right_arm_gripper_finger2_link" /><origin xyz="0.0098 0.00485 0.077225" rpy="0 0 0" />
-    <axis xyz="1 0 0" /><limit lower="-0.0075" upper="0.011" effort="20" velocity="0.05" /><dynamics damping="0.1" friction="0" />
+    <axis xyz="1 0 0" /><limit lower="-0.008" upper="0.008" effort="20" velocity="0.05" /><dynamics damping="0.1" friction="0" />
     <mimic joint="right_arm_gripper_finger1_joint" multiplier="-1" offset="0" />
   </joint>
   <link name="right_arm_ee_link">
@@ -248,23 +248,23 @@
   </joint>
   <link name="left_arm_gripper_finger1_link">
     <inertial><origin xyz="-0.001 0 0" /><mass value="0.02" /><inertia ixx="2.26833e-06" ixy="0" ixz="0" iyy="1.76833e-06" iyz="0" izz="8.33333e-07" /></inertial>
-    <visual><origin xyz="-0.001 0 0" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry><material name="orange" /></visual>
-    <collision><origin xyz="-0.001 0 0" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry></collision>
+    <visual><origin xyz="0 0.007 0.02" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry><material name="orange" /></visual>
+    <collision><origin xyz="0 0.007 0.02" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry></collision>
     <contact><lateral_friction value="1.5" /></contact>
   </link>
   <joint name="left_arm_gripper_finger1_joint" type="prismatic">
     <parent link="left_arm_wrist_roll_link" /><child link="left_arm_gripper_finger1_link" /><origin xyz="-0.01331 0.00485 0.077225" rpy="0 0 0" />
-    <axis xyz="1 0 0" /><limit lower="-0.011" upper="0.0075" effort="20" velocity="0.05" /><dynamics damping="0.1" friction="0" />
+    <axis xyz="1 0 0" /><limit lower="-0.008" upper="0.008" effort="20" velocity="0.05" /><dynamics damping="0.1" friction="0" />
   </joint>
   <link name="left_arm_gripper_finger2_link">
     <inertial><origin xyz="0.001 0 0" /><mass value="0.02" /><inertia ixx="2.26833e-06" ixy="0" ixz="0" iyy="1.76833e-06" iyz="0" izz="8.33333e-07" /></inertial>
-    <visual><origin xyz="0.001 0 0" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry><material name="orange" /></visual>
-    <collision><origin xyz="0.001 0 0" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry></collision>
+    <visual><origin xyz="0 0.007 0.02" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry><material name="orange" /></visual>
+    <collision><origin xyz="0 0.007 0.02" rpy="0 0 0" /><geometry><box size="0.01 0.02 0.031" /></geometry></collision>
     <contact><lateral_friction value="1.5" /></contact>
   </link>
   <joint name="left_arm_gripper_finger2_joint" type="prismatic">
     <parent link="left_arm_wrist_roll_link" /><child link="left_arm_gripper_finger2_link" /><origin xyz="0.0098 0.00485 0.077225" rpy="0 0 0" />
-    <axis xyz="1 0 0" /><limit lower="-0.0075" upper="0.011" effort="20" velocity="0.05" /><dynamics damping="0.1" friction="0" />
+    <axis xyz="1 0 0" /><limit lower="-0.008" upper="0.008" effort="20" velocity="0.05" /><dynamics damping="0.1" friction="0" />
     <mimic joint="left_arm_gripper_finger1_joint" multiplier="-1" offset="0" />
   </joint>
   <link name="left_arm_ee_link">

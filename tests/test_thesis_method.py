@@ -49,13 +49,13 @@ def test_a_thesis_trial_runs_the_thesis_sequence(tmp_path):
     f.write_text("""\
 name: tm
 kind: manipulation
-scenario: cafe_thesis
+scenario: cafe_thesis_gazebo
 trials: 1
 seed: 2026
 profile: thesis
 params:
   configurations:
-    - {name: Tray1, trials: 1, scenario: {extends: cafe_thesis, sensors: {camera: {width: 320, height: 240}}}}
+    - {name: Tray1, trials: 1, scenario: cafe_thesis_gazebo}
 """)
     with quiet_fds():
         row, arts = run_one(load_campaign(str(f)), 0)

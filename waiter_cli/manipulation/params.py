@@ -221,6 +221,9 @@ class ThesisMethodParams(Strict):
     octomap_resolution: float = Field(0.025, gt=0, description="cell size (m): sensor_manager.launch.xml octomap_resolution")
     octomap_padding: float = Field(0.1, ge=0, description="self filter (m): sensors_3d.yaml padding_offset 0.1, scale 1.0")
     octomap_range: float = Field(3.5, gt=0, description="points farther from the camera are left out: sensors_3d.yaml max_range")
+    scene_margin_m: float | None = Field(None, ge=0, description=(
+        "the planning scene's collision margin during the thesis method (none: the scene's own, 4 mm); the thesis "
+        "profile: 0, MoveIt's default robot padding (phoebe_moveit_config sets none)"))
 
 
 class ManipulationParams(Strict):
@@ -274,7 +277,7 @@ PROFILES: dict[str, dict[str, Any]] = {
         # choice for the thesis profile (docs/fidelity.md, Table 6), the hit and drop tolerances waiter's
         "tolerances": {"tilt_deg": 5.0},
         # MoveIt's octomap of the Xtion cloud in the planning scene (thesis_method.md "Planning scene")
-        "thesis": {"octomap": True},
+        "thesis": {"octomap": True, "scene_margin_m": 0.0},
     },
 }
 

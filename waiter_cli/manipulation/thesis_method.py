@@ -139,7 +139,9 @@ class ThesisPickPlace(PickPlace):
 
     def _pick(self, handles_right, handles_left) -> Held:
         tp, seq, tol = self.p.thesis, self.p.sequence, self.p.tolerances
-        self.scene.remove_tray()  # the thesis's planning scene: the table only
+        self.scene.remove_tray()  # the thesis's planning scene: the table only (and the octomap)
+        if tp.scene_margin_m is not None:
+            self.scene.margin = tp.scene_margin_m
         self.mirrored = True
         from waiter_cli.manipulation.grasps import tray_pose_from_handles
 
@@ -209,6 +211,8 @@ class ThesisPickPlace(PickPlace):
         both, open, each arm back in x (right, then left), both_down; then the final checks."""
         tp, seq, tol, world = self.p.thesis, self.p.sequence, self.p.tolerances, self.sim.world
         self.scene = scene
+        if tp.scene_margin_m is not None:
+            scene.margin = tp.scene_margin_m
         if table not in scene.obstacles:
             scene.add_obstacle(table)
         self.ex.use_table(table)
