@@ -4,6 +4,7 @@ configuration (``plots/guest_tracks.png``)."""
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -152,6 +153,6 @@ def guest_tracks_plot(rows: list[dict], out_dir: Path, resolved: dict, artifacts
         ax.tick_params(labelsize=6)
     for ax in axes.ravel()[n:]:
         ax.axis("off")
-    fig.suptitle("robot (black) and guests' true tracks, map frame; dots: where the guests were at the end",
-                 fontsize=8)
+    fig.suptitle(textwrap.fill("robot (black) and guests' true tracks, map frame; dots: where the guests were at "
+                               "the end", 60 * cols), fontsize=8)  # one panel: on two lines
     return save_figure(fig, Path(out_dir) / "guest_tracks.png")
