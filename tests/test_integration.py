@@ -65,6 +65,7 @@ def test_a_short_carry_end_to_end_same_row_in_fresh_processes_with_one_or_two_wo
     assert m["bt_path"] == "LookAtTheTray>DetectHandles>AlignBase>PickTray>LookUp>MoveBack>GoToTable>PlaceTray"
     assert float(m["carry_max_tilt_deg"]) < 3 and float(m["tray_slip_mm"]) < 15
     assert float(m["place_error_mm"]) < 30 and m["released"] == "1" and m["collisions"] == "0"
+    assert m["servo_applied"] == "1" and int(m["servo_right_n"]) >= 40  # the pre-grasp look ran (errors on)
     # the surface seen from the pre-stance, before the held tray is over the top (it hides a small top)
     assert m["surface_seen_from"] == "pre-stance" and int(m["surface_points"]) >= 50, m
     assert abs(float(m["surface_err_mm"])) < 20

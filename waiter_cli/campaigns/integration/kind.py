@@ -179,6 +179,7 @@ def _result(ctx, p, conf, scen, trial, res, wall) -> TrialResult:
               "max_tilt_deg", "place_table_force_n", "final_tilt_deg", "final_height_err_mm"):
         if k in arm:
             m[f"arm_{k}" if not k.startswith("arm") else k] = arm[k]
+    m.update({k: v for k, v in arm.items() if k.startswith("servo_")})  # the pre-grasp look's offsets (issue 26)
     m["build_wall_s"] = round(wall, 3)
     arts = {}
     if p.artifacts:
