@@ -81,6 +81,8 @@ class DWAParams:
     people_bias: float = 30.0  # ... weight of the personal-space cost
 
 
+# where the nose's path extension to the front goal is sampled (fractions of its length)
+_EXT_STEPS = np.linspace(0.0, 1.0, 14)[1:, None]
 # circles covering PHOEBE_FOOTPRINT (x, y, r; base frame): the body and the two arm tips
 FOOTPRINT_CIRCLES = np.array([[0.0, 0.0, 0.355], [0.045, 0.33, 0.17], [0.045, -0.33, 0.17]])
 
@@ -240,7 +242,10 @@ class DWAPlanner:
         prep = self._prepare(costmap)
         centre = prep["costs"].take(self._flat(prep, traj[..., 0], traj[..., 1]))
         centre_ok = (centre < INSCRIBED).all(axis=1)  # cheap first cut
-        partial = np.where(centre_ok, self._score(pose, traj, local), math.inf)
+        partial = np.full(len(V), math.inf)
+        scored = np.flatnonzero(centre_ok)  # (the path and goal terms only where the centre is free)
+        if len(scored):
+            partial[scored] = self._score(pose, traj[scored], local)
         if people is not None and len(people):
             cost, illegal = self.people_terms(pose, traj, times, people)
             centre_ok &= ~illegal
@@ -348,7 +353,7 @@ class DWAPlanner:
         if align:  # the nose's path is the local path extended to the front goal
             d, _ = tree.query(np.concatenate([end[:, :2], nose]))
             d_end, d_nose = d[: len(end)], d[len(end):]
-            ext = goal + (front_goal - goal) * np.linspace(0.0, 1.0, 14)[1:, None]
+            ext = goal + (front_goal - goal) * _EXT_STEPS
             d_ext = np.sqrt(((nose[:, None, :] - ext[None]) ** 2).sum(-1).min(axis=1))
             d_nose = np.minimum(d_nose, d_ext)
         else:

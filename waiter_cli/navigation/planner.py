@@ -86,22 +86,37 @@ def _step_cost(d, cv, neutral, factor, per_length):
     return d * (neutral + factor * cv) if per_length else neutral * d + factor * cv
 
 
-def _dijkstra(C, passable, s, g, neutral, factor, per_length):
+# the 8 neighbours in increasing flat-index order (row-major): each CSR row's columns come out sorted
+_SORTED_NBRS = tuple(sorted(_NBRS, key=lambda n: (n[0], n[1])))
+
+
+def _graph(C, passable, neutral, factor, per_length):
+    """The 8-connected step graph as a canonical CSR matrix (rows and columns sorted), built
+    directly: the same arrays ``csr_matrix((w, (src, dst)))`` gives, without its COO sort."""
     H, W = C.shape
-    idx = np.arange(H * W).reshape(H, W)
-    src, dst, wts = [], [], []
-    for dr, dc, d in _NBRS:
+    ok = np.zeros((H, W, 8), dtype=bool)
+    wts = np.zeros((H, W, 8))
+    offsets = np.empty(8, dtype=np.int64)
+    for k, (dr, dc, d) in enumerate(_SORTED_NBRS):
         rs = slice(max(0, -dr), H - max(0, dr))
         cs = slice(max(0, -dc), W - max(0, dc))
         rd = slice(max(0, dr), H - max(0, -dr))
         cd = slice(max(0, dc), W - max(0, -dc))
-        ok = passable[rs, cs] & passable[rd, cd]
+        m = passable[rs, cs] & passable[rd, cd]
         if dr and dc:  # no corner cutting: both side cells must be passable
-            ok &= passable[rd, cs] & passable[rs, cd]
-        src.append(idx[rs, cs][ok])
-        dst.append(idx[rd, cd][ok])
-        wts.append(_step_cost(d, C[rd, cd][ok], neutral, factor, per_length))
-    graph = csr_matrix((np.concatenate(wts), (np.concatenate(src), np.concatenate(dst))), shape=(H * W, H * W))
+            m &= passable[rd, cs] & passable[rs, cd]
+        ok[rs, cs, k] = m
+        wts[rs, cs, k] = _step_cost(d, C[rd, cd], neutral, factor, per_length)
+        offsets[k] = dr * W + dc
+    cols = np.arange(H * W, dtype=np.int64).reshape(H, W, 1) + offsets
+    itype = np.int32 if H * W * 8 < 2**31 else np.int64
+    indptr = np.zeros(H * W + 1, dtype=itype)
+    np.cumsum(ok.sum(axis=2).ravel(), out=indptr[1:])
+    return csr_matrix((wts[ok], cols[ok].astype(itype), indptr), shape=(H * W, H * W))
+
+
+def _dijkstra(C, passable, s, g, neutral, factor, per_length):
+    graph = _graph(C, passable, neutral, factor, per_length)
     dist, pred = dijkstra(graph, directed=True, indices=s, return_predecessors=True)
     expansions = int(np.isfinite(dist).sum())
     if not np.isfinite(dist[g]):
