@@ -111,11 +111,17 @@ def rollout(pose, v, w, times, dtype=np.float64) -> np.ndarray:
     x0, y0, th0 = (dtype(c) for c in pose[:3])
     v, w, t = np.asarray(v, dtype)[:, None], np.asarray(w, dtype)[:, None], np.asarray(times, dtype)[None, :]
     th = th0 + w * t
-    straight = np.abs(w) < 1e-4
-    ws = np.where(straight, 1.0, w)
-    x = np.where(straight, x0 + v * t * np.cos(th0), x0 + v / ws * (np.sin(th) - np.sin(th0)))
-    y = np.where(straight, y0 + v * t * np.sin(th0), y0 - v / ws * (np.cos(th) - np.cos(th0)))
-    return np.stack([x, y, th], axis=-1)
+    straight = np.abs(w[:, 0]) < 1e-4
+    k = v / (np.where(straight[:, None], 1.0, w) if straight.any() else w)
+    out = np.empty(th.shape + (3,), dtype=th.dtype)
+    out[..., 0] = x0 + k * (np.sin(th) - np.sin(th0))
+    out[..., 1] = y0 - k * (np.cos(th) - np.cos(th0))
+    out[..., 2] = th
+    if straight.any():  # (the arc formula is computed for these rows too, then overwritten)
+        vs = v[straight]
+        out[straight, :, 0] = x0 + vs * t * np.cos(th0)
+        out[straight, :, 1] = y0 + vs * t * np.sin(th0)
+    return out
 
 
 class DWAPlanner:
@@ -354,7 +360,8 @@ class DWAPlanner:
             d, _ = tree.query(np.concatenate([end[:, :2], nose]))
             d_end, d_nose = d[: len(end)], d[len(end):]
             ext = goal + (front_goal - goal) * _EXT_STEPS
-            d_ext = np.sqrt(((nose[:, None, :] - ext[None]) ** 2).sum(-1).min(axis=1))
+            dx, dy = nose[:, 0, None] - ext[None, :, 0], nose[:, 1, None] - ext[None, :, 1]
+            d_ext = np.sqrt((dx * dx + dy * dy).min(axis=1))
             d_nose = np.minimum(d_nose, d_ext)
         else:
             d_end, _ = tree.query(end[:, :2])

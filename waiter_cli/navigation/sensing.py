@@ -133,9 +133,10 @@ class SensingMixin:
         t0 = time.perf_counter()
         res = self.static.resolution
         n = int(round(self.dwa.p.local_window / res))
-        c0 = self.static.world_to_cell(est[:2])
+        ox, oy = self.static.origin  # (world_to_cell's floor, in scalars)
+        row, col = math.floor((float(est[1]) - oy) / res), math.floor((float(est[0]) - ox) / res)
         H, W = self.static.shape
-        r0, q0 = int(np.clip(c0[0] - n // 2, 0, max(0, H - n))), int(np.clip(c0[1] - n // 2, 0, max(0, W - n)))
+        r0, q0 = min(max(row - n // 2, 0), max(0, H - n)), min(max(col - n // 2, 0), max(0, W - n))
         sl = (slice(r0, r0 + n), slice(q0, q0 + n))
         obst = self.lidar_layer.obstacles[sl] | self.cam_layer[sl]
         c = self._local_cache
