@@ -3,8 +3,8 @@
 # foot and top limit the stance) and puts it on a round guest table (0.8 m and 0.7 m tops),
 # a small high table turned 23 deg, or a square table in a corner, 5 trials each. The place
 # stance keeps the tray's centre of mass over the top (it may overhang or turn;
-# integration/place_stance.py), the docking distance comes from the top's edge seen in the
-# depth cloud, the lowering from the surface seen there.
+# integration/place_stance.py); the lowering goes onto the surface seen in the depth cloud.
+# docs/serving.md has the figures.
 name: integration_bistro
 kind: integration
 description: Table 9 in the bistro - round guest tables, a high table, a corner table

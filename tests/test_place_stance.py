@@ -171,3 +171,19 @@ def test_the_sequence_check_refuses_a_grasp_that_cannot_lower_the_tray_onto_a_fa
             ps.close()
     assert checks["same"].ok, checks["same"].reason
     assert not checks["deep"].ok  # only place_below_m differs
+
+
+def test_at_a_corner_table_the_robot_can_turn_with_the_tray_at_the_pre_stance(bistro):
+    """The held tray reaches 0.66 m from the base centre: at the pre-stance it must not sweep
+    into the walls while the robot turns there (a stance facing the corner table square to a
+    wall swept the tray's end into it: measured, bistro trial 15)."""
+    from waiter_cli.integration.geometry import wall_distance
+
+    world, scene = bistro
+    free = lambda pose: not scene.base_collisions(*pose, clearance=0.02)  # noqa: E731
+    search = PlaceSearch(swing_m=math.hypot(0.48 + 0.125, 0.272), tray_bottom_m=0.825)
+    found = place_stances(world, "corner_table", AHEAD, 0.25, (0.0, 1.6), 0.1, free, search)
+    assert found
+    for st in found:
+        assert float(wall_distance(world, np.array([st.pre[:2]]))[0]) >= search.swing_m + 0.02
+        assert inside_margin(top_outline(world, "corner_table"), st.target) >= 0.06

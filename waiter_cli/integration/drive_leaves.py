@@ -181,6 +181,13 @@ class MoveBack(SkillLeaf):
         return fail or carry_failure(t) or f"backed {mb.speed:.2f} m/s for {mb.seconds:.1f} s"
 
 
+def _tray_reach(t: Trial, held) -> float:
+    """How far the held tray's farthest corner is from the base centre (plan view)."""
+    x, y = abs(float(held.tray_in_base[0, 3])), abs(float(held.tray_in_base[1, 3]))
+    hx = abs(t.sim.tray_model.handles.plus_x[0])
+    return float(np.hypot(x + t.p.carry.tray_half_width_m, y + hx))
+
+
 class GoToTable(SkillLeaf):
     """Carry the tray to the stance at ``params.place.table`` (the target: the top's centre);
     at the pre-stance (default tree) look at the table's surface (blackboard ``surface``: its
@@ -206,7 +213,8 @@ class GoToTable(SkillLeaf):
         st = place_stances(world, table, (held.tray_in_base[0, 3], held.tray_in_base[1, 3]), back,
                            belief[:2], t.p.carry.stance_margin_m,
                            lambda pose: not t.scene.base_collisions(*pose, clearance=clear),
-                           PlaceSearch(com_margin=t.p.place.com_margin_m))
+                           PlaceSearch(com_margin=t.p.place.com_margin_m, tray_bottom_m=float(bottom),
+                                       swing_m=_tray_reach(t, held)))
         if not st:
             return Failure("reach", f"no free stance at {table} that keeps the tray held "
                            f"{held.tray_in_base[0, 3]:.2f} m ahead {t.p.place.com_margin_m:.2f} m inside the top")

@@ -29,6 +29,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from waiter_cli.config.world import World
 
 from .geometry import FOOTPRINT, Stance, clearance, outline, table_top
@@ -44,6 +46,8 @@ class PlaceSearch:
     lateral_m: tuple[float, ...] = (0.0, -0.06, 0.06, -0.12, 0.12, -0.18, 0.18)
     step_m: float = 0.02         # the step back along a ray
     max_back_m: float = 0.5      # how far back along a ray from the centred stance
+    swing_m: float = 0.0         # the held tray's reach from the base centre (0: not checked)
+    tray_bottom_m: float = 0.0   # the carried tray's bottom height: what is lower it passes over
 
 
 def inside_margin(top, xy) -> float:
@@ -112,15 +116,22 @@ def _along(world, table, top, tray, yaw, lat, back_m, margin, base_free, search)
         if m_pose < margin:
             continue  # against another object or a wall: further back may clear it
         m_pre, _ = clearance(world, outline(FOOTPRINT, pre))
-        if m_pre >= margin and base_free(pose):
+        if m_pre >= margin and _swings(world, table, pre, search) and base_free(pose):
             return com, Stance(pose, pre, target, min(m_pose, m_pre))
     return None
 
 
-def com_margin_truth(world: World, table: str, tray_xy) -> float:
-    """Scoring only: how far the placed tray's centre (true pose) is inside the top's outline (m)."""
-    return float(inside_margin(table_top(world, table), tray_xy))
+def _swings(world, table, pre, search) -> bool:
+    """Can the robot turn on the spot at the pre-stance without the held tray touching a wall or
+    anything higher than its bottom? (The navigator turns there to the stance's heading: a
+    stance facing a table in a corner, the tray's end swept into the wall, was measured.)"""
+    if search.swing_m <= 0:
+        return True
+    a = [2 * math.pi * k / 48 for k in range(48)]
+    ring = [(pre[0] + search.swing_m * math.cos(v), pre[1] + search.swing_m * math.sin(v)) for v in a]
+    d, _ = clearance(world, np.asarray(ring), skip=(table,), above=search.tray_bottom_m)
+    return d >= 0.02
 
 
-__all__ = ["PlaceSearch", "com_margin_truth", "inside_margin", "place_stances"]
+__all__ = ["PlaceSearch", "inside_margin", "place_stances"]
 
