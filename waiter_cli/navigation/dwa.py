@@ -81,8 +81,7 @@ class DWAParams:
     people_bias: float = 30.0  # ... weight of the personal-space cost
 
 
-# where the nose's path extension to the front goal is sampled (fractions of its length)
-_EXT_STEPS = np.linspace(0.0, 1.0, 14)[1:, None]
+_EXT_STEPS = np.linspace(0.0, 1.0, 14)[1:, None]  # where the nose's path extension to the front goal is sampled
 # circles covering PHOEBE_FOOTPRINT (x, y, r; base frame): the body and the two arm tips
 FOOTPRINT_CIRCLES = np.array([[0.0, 0.0, 0.355], [0.045, 0.33, 0.17], [0.045, -0.33, 0.17]])
 
@@ -118,9 +117,8 @@ def rollout(pose, v, w, times, dtype=np.float64) -> np.ndarray:
     out[..., 1] = y0 - k * (np.cos(th) - np.cos(th0))
     out[..., 2] = th
     if straight.any():  # (the arc formula is computed for these rows too, then overwritten)
-        vs = v[straight]
-        out[straight, :, 0] = x0 + vs * t * np.cos(th0)
-        out[straight, :, 1] = y0 + vs * t * np.sin(th0)
+        out[straight, :, 0] = x0 + v[straight] * t * np.cos(th0)
+        out[straight, :, 1] = y0 + v[straight] * t * np.sin(th0)
     return out
 
 

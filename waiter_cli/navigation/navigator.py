@@ -382,11 +382,11 @@ class Navigator(SensingMixin, RecoveryMixin):
             return False
         d = np.hypot(*(path - est[:2]).T)
         i = int(np.argmin(d))
-        ahead = path[i:]
-        ahead = ahead[np.hypot(*(ahead - est[:2]).T) < 0.5 * self.dwa.p.local_window - 0.1]
+        ahead = path[i:][d[i:] < 0.5 * self.dwa.p.local_window - 0.1]
         if len(ahead) == 0:
             return False
-        return bool((cm.cost_at(ahead) >= INSCRIBED).any())
+        rc = cm.world_to_cell(ahead)  # a point off the window is unknown (cost_at's NO_INFO): blocked
+        return not cm._inb(rc).all() or bool((cm.costs[rc[:, 0], rc[:, 1]] >= INSCRIBED).any())
 
     def _result(self, reached, stage, reason, planned: PlanResult, replans=0, recoveries=0) -> NavResult:
         return NavResult(reached, stage, reason, self.t, self.last_pose.copy(), planned.path, planned.length_m,

@@ -21,6 +21,8 @@ Noise models (``LidarSetup.noise``, :class:`waiter_cli.config.scenario.RangeNois
 from __future__ import annotations
 
 import time
+from itertools import chain
+from operator import itemgetter
 
 import numpy as np
 import pybullet as p
@@ -29,6 +31,7 @@ from waiter_cli.config.scenario import LidarSetup
 
 ROBOT_GROUP = 0x4  # Bullet's DefaultFilter is 1 (dynamic bodies), StaticFilter 2 (mass-0 bodies)
 RAY_MASK = 0x7FFF & ~ROBOT_GROUP
+_BODY, _LINK, _FRACTION, _NORMAL = itemgetter(0), itemgetter(1), itemgetter(2), itemgetter(4)
 
 
 def mark_robot(client: int, body_id: int) -> None:
@@ -62,11 +65,11 @@ class Lidar:
         ends = origin + rmax * dirs_w
         hits = p.rayTestBatch(starts.tolist(), ends.tolist(), numThreads=self.num_threads,
                               collisionFilterMask=RAY_MASK, physicsClientId=self.client)
-        n = len(hits)  # each hit: (body, link, fraction, position, normal)
-        body = np.fromiter((h[0] for h in hits), np.int64, n)
-        link = np.fromiter((h[1] for h in hits), np.int64, n)
-        frac = np.fromiter((h[2] for h in hits), np.float64, n)
-        normal = np.fromiter((c for h in hits for c in h[4]), np.float64, 3 * n).reshape(n, 3)
+        n = len(hits)  # each hit: (body, link, fraction, position, normal); read by C-level maps
+        body = np.fromiter(map(_BODY, hits), np.int64, n)
+        link = np.fromiter(map(_LINK, hits), np.int64, n)
+        frac = np.fromiter(map(_FRACTION, hits), np.float64, n)
+        normal = np.fromiter(chain.from_iterable(map(_NORMAL, hits)), np.float64, 3 * n).reshape(n, 3)
         ranges = np.where(body >= 0, rmin + frac * (rmax - rmin), np.inf)
         if self.robot_id is not None and np.any(body == self.robot_id):
             raise RuntimeError("lidar: a ray hit the robot itself (collision groups were changed?)")

@@ -248,7 +248,7 @@ class Phoebe:
             vmax = self._joint_info[name][3]
             p.setJointMotorControl2(
                 self.body, self.joints[name], p.VELOCITY_CONTROL,
-                targetVelocity=float(np.clip(w, -vmax, vmax)),
+                targetVelocity=float(min(max(w, -vmax), vmax)),
                 force=self.limits.wheel_force, **self._cid())
 
     def brake(self) -> None:
@@ -302,8 +302,8 @@ class Phoebe:
     def drive(self, v: float, w: float) -> tuple[float, float]:
         """Unicycle command (m/s, rad/s) -> wheel speeds; returns the clamped (v, w)."""
         lim = self.limits
-        v = float(np.clip(v, lim.v_min, lim.v_max))
-        w = float(np.clip(w, -lim.w_max, lim.w_max))
+        v = float(min(max(v, lim.v_min), lim.v_max))  # (np.clip's result, without its call overhead)
+        w = float(min(max(w, -lim.w_max), lim.w_max))
         half = 0.5 * WHEEL_SEPARATION
         self.set_wheel_velocities((v - w * half) / WHEEL_RADIUS, (v + w * half) / WHEEL_RADIUS)
         return v, w
