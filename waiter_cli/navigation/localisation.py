@@ -138,7 +138,7 @@ class ParticleFilter:
         row = np.floor((ey - g.origin[1]) / g.resolution).astype(np.int64)
         inb = (row >= 0) & (row < g.height) & (col >= 0) & (col < g.width)
         z = np.full(ex.shape, self.max_occ_dist)
-        z[inb] = self.dist[row[inb], col[inb]]
+        z[inb] = self.dist.reshape(-1)[row[inb] * self.dist.shape[1] + col[inb]]  # (flat: one index array)
         pz = self.z_hit * np.exp(-(z * z) / (2.0 * self.sigma_hit**2)) + self.z_rand / range_max
         if self.model == "product":
             ll = np.log(pz).sum(axis=1)

@@ -54,6 +54,16 @@ class ScanReference:
         self.normals = vecs[:, :, 0]  # eigenvector of the smallest eigenvalue
 
 
+def _median(x: np.ndarray) -> float:
+    """``np.median`` of a 1-D finite array, by one partition (its value exactly: the middle
+    element, or the two middle ones' sum halved), without its generic-axis overhead."""
+    h = len(x) // 2
+    if len(x) % 2:
+        return np.partition(x, h)[h]
+    q = np.partition(x, (h - 1, h))
+    return (q[h - 1] + q[h]) / 2.0
+
+
 def scan_points(pose, ranges, angles, range_max: float, range_min: float = 0.0) -> np.ndarray:
     """World end points of the valid returns (``range_min <= r < range_max``) of a scan
     taken from the sensor pose ``(x, y, yaw)``."""
@@ -89,7 +99,7 @@ def match(scan_points_world_guess, reference, max_iter: int = 40, max_corr_dist:
         m = np.isfinite(d)
         if m.sum() < 10:
             return MatchResult(0.0, 0.0, 0.0, False, iterations=it, reason="too few correspondences")
-        med = np.median(d[m])
+        med = _median(d[m])
         m &= d <= max(2.5 * med, 0.5 * min_corr_dist)
         p, q, nrm = cur[m], ref.points[j[m]], ref.normals[j[m]]
         # point-to-line residual n.(p' - q), p' = R_d (p - c) + c + tau, linearised in
