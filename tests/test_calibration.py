@@ -138,8 +138,8 @@ def test_an_error_budget_sweep_draws_one_line_per_source(tmp_path):
 def test_the_look_finds_the_gripper_beside_tray2s_bridge_bar_not_on_its_wrist():
     """Tray2's bridge grasp (the wrist pitched down in view above the fingers, the bar between
     them): the gripper-and-wrist model, the tray's points left out, measures the truth within
-    4 mm on both arms (2.3 and 1.5); the gripper alone with the tray's points kept (the first build) was
-    pulled 12-28 mm up onto the wrist."""
+    4 mm on both arms (2.3 and 1.5 mm off); the gripper alone with the tray's points kept (the first build)
+    is 28-38 mm off, pulled up onto the wrist."""
     from waiter_cli.kinematics.phoebe import shared_kinematics
     from waiter_cli.manipulation import grasps as G
     from waiter_cli.manipulation import kinematics as K

@@ -33,7 +33,7 @@ from waiter_cli.config.base import Strict
 GRIPPER_LINKS = ("wrist_roll_link", "gripper_finger1_link", "gripper_finger2_link")
 # the gripper and the arm's links above it up to the elbow yaw: the cloud near the gripper holds
 # these too, and left out of the model they pulled the gripper's registration up onto the wrist
-# (+12..+28 mm in z on tray2's bridge grasp, whose pitched wrist is in view above the fingers)
+# (+12..+22 mm in z on tray2's bridge grasp, whose pitched wrist is in view above the fingers)
 MODEL_LINKS = GRIPPER_LINKS + ("wrist_pitch_link", "elbow_yaw_link")
 
 
