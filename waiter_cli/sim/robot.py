@@ -38,6 +38,14 @@ GRIPPER_CLOSED = 0.0075  # pads 0.1 mm apart (they meet at 0.00755 = the joint l
 GRIPPER_FORCE = 20.0
 
 
+def _clip(v, lo, hi) -> float:
+    """``float(np.clip(v, lo, hi))`` without its call overhead when all three are Python (or
+    float64) floats; otherwise (a float32 is clipped in float32) numpy's own."""
+    if isinstance(v, float) and isinstance(lo, float) and isinstance(hi, float):
+        return float(min(max(v, lo), hi))
+    return float(np.clip(v, lo, hi))
+
+
 def finger_joints(side: str) -> tuple[str, str]:
     return (f"{side}_arm_gripper_finger1_joint", f"{side}_arm_gripper_finger2_joint")
 
@@ -144,7 +152,7 @@ class Phoebe:
     def _position_targets(self, names, values, force: float | None = None) -> None:
         for n, v in zip(names, values):
             lo, hi, eff, vel = self._joint_info[n]
-            v = float(np.clip(v, lo, hi)) if hi > lo else float(v)
+            v = _clip(v, lo, hi) if hi > lo else float(v)
             p.setJointMotorControl2(
                 self.body, self.joints[n], p.POSITION_CONTROL, targetPosition=v,
                 targetVelocity=0.0, force=eff if force is None else force,
@@ -248,7 +256,7 @@ class Phoebe:
             vmax = self._joint_info[name][3]
             p.setJointMotorControl2(
                 self.body, self.joints[name], p.VELOCITY_CONTROL,
-                targetVelocity=float(min(max(w, -vmax), vmax)),
+                targetVelocity=_clip(w, -vmax, vmax),
                 force=self.limits.wheel_force, **self._cid())
 
     def brake(self) -> None:
@@ -302,8 +310,8 @@ class Phoebe:
     def drive(self, v: float, w: float) -> tuple[float, float]:
         """Unicycle command (m/s, rad/s) -> wheel speeds; returns the clamped (v, w)."""
         lim = self.limits
-        v = float(min(max(v, lim.v_min), lim.v_max))  # (np.clip's result, without its call overhead)
-        w = float(min(max(w, -lim.w_max), lim.w_max))
+        v = _clip(v, lim.v_min, lim.v_max)
+        w = _clip(w, -lim.w_max, lim.w_max)
         half = 0.5 * WHEEL_SEPARATION
         self.set_wheel_velocities((v - w * half) / WHEEL_RADIUS, (v + w * half) / WHEEL_RADIUS)
         return v, w
