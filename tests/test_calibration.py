@@ -4,6 +4,7 @@ the gripper's offset in the cloud as the truth has it."""
 
 from __future__ import annotations
 
+import contextlib
 import math
 from pathlib import Path
 
@@ -22,6 +23,17 @@ HERE = Path(__file__).parent
 
 def _load(ref):
     return load_scenario(ref, HERE / "x")
+
+
+@contextlib.contextmanager
+def _errored(ref):
+    """Scenario ``ref`` built with the realistic errors of draw 3 and the head tilted to the tray."""
+    scen, world = _load(ref)
+    with open_client() as client:
+        sim = build_world(client, scen, world, np.random.default_rng(0))
+        C.apply(sim, C.draw(ErrorBudget(), np.random.default_rng(3)))
+        sim.robot.set_ptu(0.0, -0.7)
+        yield sim
 
 
 def test_a_source_alone_keeps_its_values_and_zeroes_the_others():
@@ -84,12 +96,8 @@ def test_the_pregrasp_look_measures_the_grippers_offset_as_the_truth_has_it():
     from waiter_cli.manipulation import kinematics as K
     from waiter_cli.manipulation.servo import ServoParams, measure_offsets
 
-    scen, world = _load("cafe_manipulation")
     kin = shared_kinematics()
-    with open_client() as client:
-        sim = build_world(client, scen, world, np.random.default_rng(0))
-        C.apply(sim, C.draw(ErrorBudget(), np.random.default_rng(3)))
-        sim.robot.set_ptu(0.0, -0.7)
+    with _errored("cafe_manipulation") as sim:
         arm = K.arm_model("right")
         h = sim.grasps_in_base()["right"]
         T = K.grasp_pose(h + np.array([-0.054, 0.0, 0.0]), "horizontal")  # the pre-grasp
@@ -145,12 +153,8 @@ def test_the_look_finds_the_gripper_beside_tray2s_bridge_bar_not_on_its_wrist():
     from waiter_cli.manipulation import kinematics as K
     from waiter_cli.manipulation.servo import GRIPPER_LINKS, ServoParams, measure_offsets, off_tray
 
-    scen, world = _load("cafe_manipulation_tray2")
     kin = shared_kinematics()
-    with open_client() as client:
-        sim = build_world(client, scen, world, np.random.default_rng(0))
-        C.apply(sim, C.draw(ErrorBudget(), np.random.default_rng(3)))
-        sim.robot.set_ptu(0.0, -0.7)
+    with _errored("cafe_manipulation_tray2") as sim:
         h = sim.handles_in_base()
         tg = G.targets(sim.tray_model, h["right"], h["left"], G.GraspVariant("bridge"))
         for side, T, app in (("right", tg.T_r, tg.approach_r), ("left", tg.T_l, tg.approach_l)):
