@@ -247,6 +247,23 @@ def test_scan_match_recovers_offset():
     assert not match(pts[:5], pts).ok
 
 
+def test_scan_match_keeps_the_guess_along_a_degenerate_direction():
+    """Two long parallel walls (a corridor) fix y and the heading, not x: the degeneracy-aware
+    match corrects y and leaves x at the guess whatever clutter the map lacks pulls on it; the
+    plain match lets that clutter move x."""
+    rng = np.random.default_rng(3)
+    xs = np.arange(-6.0, 6.0, 0.02)
+    walls = np.concatenate([np.column_stack([xs, np.full_like(xs, 1.0)]), np.column_stack([xs, np.full_like(xs, -1.0)])])
+    scan = walls[np.abs(walls[:, 0]) < 4.0] + rng.normal(0, 0.005, (int((np.abs(walls[:, 0]) < 4.0).sum()), 2))
+    clutter = np.column_stack([np.full(6, 0.6), np.linspace(-0.05, 0.05, 6)])  # a post, 8 cm off on the map
+    ref = ScanReference(np.concatenate([walls, clutter - [0.08, 0.0]]))
+    guess = np.concatenate([scan, clutter]) + [0.0, 0.05]  # 5 cm off across the corridor
+    res = match(guess, ref, max_corr_dist=0.15, min_constraint=10.0)
+    assert res.ok and abs(res.dy + 0.05) < 0.005 and abs(res.dx) < 1e-6, res
+    plain = match(guess, ref, max_corr_dist=0.15)
+    assert plain.ok and abs(plain.dx) > 0.02, plain
+
+
 def test_mapping_with_noisy_odometry_and_scan_matching():
     truth = room()
     rng = np.random.default_rng(2)

@@ -82,10 +82,19 @@ def map_points(grid: OccupancyGrid | LogOddsMap, occupied_threshold: int = 65) -
 
 def match(scan_points_world_guess, reference, max_iter: int = 40, max_corr_dist: float = 0.5,
           min_corr_dist: float = 0.1, min_inlier_fraction: float = 0.5, max_rmse: float = 0.05,
-          max_correction: tuple[float, float] = (0.5, 0.5), tol: float = 1e-5) -> MatchResult:
+          max_correction: tuple[float, float] = (0.5, 0.5), tol: float = 1e-5,
+          min_constraint: float = 0.0) -> MatchResult:
     """Align scan points (world frame, at the guessed pose) to ``reference`` (an (M, 2)
     array or a :class:`ScanReference`). ``ok`` needs enough inliers, a small residual and a
-    correction within ``max_correction`` (metres, radians)."""
+    correction within ``max_correction`` (metres, radians).
+
+    ``min_constraint`` > 0: degeneracy-aware (Zhang, Kaess & Singh, "On degeneracy of
+    optimization-based state estimation problems", ICRA 2016): each step is solved in the
+    eigenbasis of the normal equations and left at zero along every direction whose
+    eigenvalue is below it (for a translation: the sum of (n.d)^2 over the matched points,
+    i.e. how many points' worth of surface faces that way). A scan that only sees surfaces
+    parallel to one direction (a long room, its far walls out of range) then keeps the guess
+    along it instead of a correction made of noise and unmapped clutter."""
     src = np.asarray(scan_points_world_guess, dtype=float).reshape(-1, 2)
     ref = reference if isinstance(reference, ScanReference) else ScanReference(reference)
     if len(src) < 10 or len(ref.points) < 10:
@@ -107,8 +116,13 @@ def match(scan_points_world_guess, reference, max_iter: int = 40, max_corr_dist:
         res = np.einsum("ij,ij->i", nrm, q - p)
         c = p.mean(axis=0)
         jac_c = np.column_stack([nrm[:, 1] * (p[:, 0] - c[0]) - nrm[:, 0] * (p[:, 1] - c[1]), nrm[:, 0], nrm[:, 1]])
-        A = jac_c.T @ jac_c + 1e-9 * np.eye(3)
-        dth, tx, ty = np.linalg.solve(A, jac_c.T @ res)
+        A, b = jac_c.T @ jac_c, jac_c.T @ res
+        if min_constraint > 0:
+            w, V = np.linalg.eigh(A)
+            keep = w >= min_constraint
+            dth, tx, ty = V[:, keep] @ ((V[:, keep].T @ b) / w[keep])
+        else:
+            dth, tx, ty = np.linalg.solve(A + 1e-9 * np.eye(3), b)
         Rd = np.array([[np.cos(dth), -np.sin(dth)], [np.sin(dth), np.cos(dth)]])
         td = c + np.array([tx, ty]) - Rd @ c  # rotation about c, then translation
         R, t = Rd @ R, Rd @ t + td

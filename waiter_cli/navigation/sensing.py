@@ -48,7 +48,11 @@ class SensingMixin:
         sensor = (est[0] + c * lx - s * ly, est[1] + s * lx + c * ly, est[2] + lt)
         pts = scan_points(sensor, self.scan, self.lidar.angles, min(self.range_max, 8.0))
         # every other return: half the cost, the same pose to ~1 mm (Table 7 unchanged)
-        res = match(pts[::2], self.ref, max_corr_dist=0.15, max_correction=(0.12, 0.08), max_iter=15)
+        # a direction fewer than 10 matched points face (as few as ``match`` needs at all) is
+        # not corrected: measured, a scan at a table the map lacks, the cafe's far walls out of
+        # range, walked the estimate 0.48 m along the room in 0.1 m steps (eigenvalue 0.7 of 258)
+        res = match(pts[::2], self.ref, max_corr_dist=0.15, max_correction=(0.12, 0.08), max_iter=15,
+                    min_constraint=10.0)
         if not res.ok:
             return est
         cr, sr = math.cos(res.dyaw), math.sin(res.dyaw)
