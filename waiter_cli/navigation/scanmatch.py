@@ -117,11 +117,11 @@ def match(scan_points_world_guess, reference, max_iter: int = 40, max_corr_dist:
         c = p.mean(axis=0)
         jac_c = np.column_stack([nrm[:, 1] * (p[:, 0] - c[0]) - nrm[:, 0] * (p[:, 1] - c[1]), nrm[:, 0], nrm[:, 1]])
         A, b = jac_c.T @ jac_c, jac_c.T @ res
-        if min_constraint > 0:
-            w, V = np.linalg.eigh(A)
+        w, V = np.linalg.eigh(A) if min_constraint > 0 else (None, None)
+        if w is not None and w[0] < min_constraint:  # some direction unobserved: no step along it
             keep = w >= min_constraint
             dth, tx, ty = V[:, keep] @ ((V[:, keep].T @ b) / w[keep])
-        else:
+        else:  # (the plain solve otherwise: a well-constrained match is the same to the last bit)
             dth, tx, ty = np.linalg.solve(A + 1e-9 * np.eye(3), b)
         Rd = np.array([[np.cos(dth), -np.sin(dth)], [np.sin(dth), np.cos(dth)]])
         td = c + np.array([tx, ty]) - Rd @ c  # rotation about c, then translation
