@@ -99,7 +99,8 @@ def test_wheel_installs_and_runs_a_campaign_from_an_empty_folder(tmp_path):
 
     listed = sh(venv / "bin" / "waiter", "list", cwd=empty)
     assert "perception, perception_randomised, perception_tray2" in listed
-    assert "worlds:    cafe" in listed and "trays:     tray1, tray2" in listed
+    worlds = next(line for line in listed.splitlines() if line.startswith("worlds:"))
+    assert "cafe" in worlds.split(":", 1)[1].replace(",", " ").split() and "trays:     tray1, tray2" in listed
     suites = sorted(p.stem for p in (REPO_ROOT / "suites").glob("*.yaml"))
     assert not suites or "suites:    " + ", ".join(suites) in listed
 
