@@ -14,7 +14,7 @@ import pytest
 from waiter_cli.config.outlines import top_outline
 from waiter_cli.config.resolve import load_scenario
 from waiter_cli.integration.geometry import stances
-from waiter_cli.integration.place_stance import PlaceSearch, inside_margin, place_stances
+from waiter_cli.integration.place_stance import PlaceSearch, place_stances
 
 HERE = Path(__file__).parent
 AHEAD = (0.48, 0.0)  # the tray held 0.48 m ahead of the base (the failing trials)
@@ -37,7 +37,7 @@ def test_every_bistro_table_has_a_free_stance_with_the_tray_over_its_top(bistro,
     found = place_stances(world, table, AHEAD, 0.25, (0.0, 2.0), 0.1, free, PlaceSearch(com_margin=0.06))
     assert found, table
     st = found[0]
-    assert inside_margin(top_outline(world, table), st.target) >= 0.06
+    assert top_outline(world, table).inside_margin(st.target) >= 0.06
     assert not scene.base_collisions(*st.pose, clearance=0.02)
     c, s = math.cos(st.pose[2]), math.sin(st.pose[2])  # the target is where the held tray comes down
     assert st.target == pytest.approx((st.pose[0] + c * AHEAD[0], st.pose[1] + s * AHEAD[0]), abs=1e-9)
@@ -186,4 +186,4 @@ def test_at_a_corner_table_the_robot_can_turn_with_the_tray_at_the_pre_stance(bi
     assert found
     for st in found:
         assert float(wall_distance(world, np.array([st.pre[:2]]))[0]) >= search.swing_m + 0.02
-        assert inside_margin(top_outline(world, "corner_table"), st.target) >= 0.06
+        assert top_outline(world, "corner_table").inside_margin(st.target) >= 0.06

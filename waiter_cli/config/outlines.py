@@ -34,6 +34,16 @@ class Shape:
         out = np.maximum(local - self.half, 0.0)
         return np.hypot(out[:, 0], out[:, 1])
 
+    def inside_margin(self, xy) -> float:
+        """How far the point ``xy`` (plan view) is inside the outline (negative: outside by that
+        much along the nearer axis for a rectangle)."""
+        x, y = xy
+        if self.radius > 0:
+            return self.radius - math.hypot(x - self.x, y - self.y)
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        lx, ly = c * (x - self.x) + s * (y - self.y), -s * (x - self.x) + c * (y - self.y)
+        return min(self.half[0] - abs(lx), self.half[1] - abs(ly))
+
     def boundary(self, n: int = 40) -> np.ndarray:
         """Points along the outline, closed (the first repeated last), plan view (N, 2)."""
         if self.radius > 0:

@@ -50,16 +50,6 @@ class PlaceSearch:
     tray_bottom_m: float = 0.0   # the carried tray's bottom height: what is lower it passes over
 
 
-def inside_margin(top, xy) -> float:
-    """How far ``xy`` (plan view) is inside the top's outline (negative: outside)."""
-    x, y = xy
-    if top.radius > 0:
-        return top.radius - math.hypot(x - top.x, y - top.y)
-    c, s = math.cos(top.yaw), math.sin(top.yaw)
-    lx, ly = c * (x - top.x) + s * (y - top.y), -s * (x - top.x) + c * (y - top.y)
-    return min(top.half[0] - abs(lx), top.half[1] - abs(ly))
-
-
 def _off_normal(top, yaw: float) -> float:
     """The heading's angle from the nearest face normal of a rectangular top (0 for a round one)."""
     if top.radius > 0:
@@ -107,7 +97,7 @@ def _along(world, table, top, tray, yaw, lat, back_m, margin, base_free, search)
         x = top.x - (c * tx - s * ty) - back * c - lat * s
         y = top.y - (s * tx + c * ty) - back * s + lat * c
         target = (x + c * tx - s * ty, y + s * tx + c * ty)
-        com = inside_margin(top, target)
+        com = top.inside_margin(target)
         if com < search.com_margin:
             return None  # further back only moves the tray off the top
         pose = (x, y, math.atan2(s, c))
@@ -133,5 +123,5 @@ def _swings(world, table, pre, search) -> bool:
     return d >= 0.02
 
 
-__all__ = ["PlaceSearch", "inside_margin", "place_stances"]
+__all__ = ["PlaceSearch", "place_stances"]
 
