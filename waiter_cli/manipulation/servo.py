@@ -86,27 +86,14 @@ def _sphere_surface(xyz, radius: float, step: float = 0.002) -> np.ndarray:
     return radius * np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1) + np.asarray(xyz)
 
 
-def _rpy(r: float, p: float, y: float) -> np.ndarray:
-    cr, sr, cp, sp_, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
-    return np.array([[cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
-                     [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
-                     [-sp_, cp * sr, cp * cr]])
-
-
-def _origin(el) -> np.ndarray:
-    T = np.eye(4)
-    if el is not None:
-        T[:3, :3] = _rpy(*(float(v) for v in el.get("rpy", "0 0 0").split()))
-        T[:3, 3] = [float(v) for v in el.get("xyz", "0 0 0").split()]
-    return T
-
-
 @functools.lru_cache(maxsize=8)
 def tray_boxes(urdf: str) -> tuple:
     """(pose in the tray's root frame, half size) of every collision box of a tray URDF whose
     links hang from the root by fixed joints (the catalogue's trays)."""
+    from waiter_cli.sim.frozen import urdf_origin
+
     root = ET.parse(urdf).getroot()
-    parent = {j.find("child").get("link"): (j.find("parent").get("link"), _origin(j.find("origin")))
+    parent = {j.find("child").get("link"): (j.find("parent").get("link"), urdf_origin(j))
               for j in root.findall("joint")}
 
     def pose(link):
@@ -120,7 +107,7 @@ def tray_boxes(urdf: str) -> tuple:
         for col in link.findall("collision"):
             box = col.find("geometry/box")
             if box is not None:
-                T = pose(link.get("name")) @ _origin(col.find("origin"))
+                T = pose(link.get("name")) @ urdf_origin(col)
                 out.append((T, np.array([float(v) for v in box.get("size").split()]) / 2))
     return tuple(out)
 

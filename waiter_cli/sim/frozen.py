@@ -37,8 +37,10 @@ from waiter_cli.paths import robot_models_dir
 KEEP_LINKS = ("front_caster_link", "rear_caster_link")  # links never merged (own contact parameters)
 
 
-def _origin(joint: ET.Element) -> np.ndarray:
-    o = joint.find("origin")
+def urdf_origin(el: ET.Element) -> np.ndarray:
+    """The 4x4 transform of ``el``'s ``<origin xyz rpy>`` child (a joint, a collision, an
+    inertial; identity when it has none)."""
+    o = el.find("origin")
     xyz = [float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
     rpy = [float(v) for v in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
     T = np.eye(4)
@@ -67,7 +69,7 @@ def frozen_urdf_text(joint_values: dict[str, float], source: Path | None = None)
             M[:3, 3] = axis * q
         else:
             M[:3, :3] = Rotation.from_rotvec(axis * q).as_matrix()
-        _set_origin(joint, _origin(joint) @ M)
+        _set_origin(joint, urdf_origin(joint) @ M)
         joint.set("type", "fixed")
         for tag in ("axis", "limit", "mimic", "dynamics", "safety_controller"):
             for el in joint.findall(tag):
@@ -97,7 +99,7 @@ def merged_frames(urdf_text: str, keep=KEEP_LINKS) -> dict[str, tuple[str, np.nd
         name, T = link.get("name"), np.eye(4)
         while name in parent and parent[name][1].get("type") == "fixed" and name not in keep:
             up, joint = parent[name]
-            T = _origin(joint) @ T
+            T = urdf_origin(joint) @ T
             name = up
         out[link.get("name")] = (name, T)
     return out
@@ -128,7 +130,7 @@ def _inertial(link: ET.Element) -> tuple[float, np.ndarray, np.ndarray] | None:
     i = el.find("inertia")
     g = {k: float(i.get(k, 0.0)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
     inertia = np.array([[g["ixx"], g["ixy"], g["ixz"]], [g["ixy"], g["iyy"], g["iyz"]], [g["ixz"], g["iyz"], g["izz"]]])
-    return float(el.find("mass").get("value")), _origin(el), inertia
+    return float(el.find("mass").get("value")), urdf_origin(el), inertia
 
 
 def merge_fixed_links(urdf_text: str, keep=KEEP_LINKS) -> str:
@@ -150,7 +152,7 @@ def merge_fixed_links(urdf_text: str, keep=KEEP_LINKS) -> str:
             for tag in ("visual", "collision"):
                 for el in src.findall(tag):
                     el = copy.deepcopy(el)
-                    _set_origin(el, T @ _origin(el))
+                    _set_origin(el, T @ urdf_origin(el))
                     out.append(el)
             if member == name and src.find("contact") is not None:
                 out.append(copy.deepcopy(src.find("contact")))
@@ -188,7 +190,7 @@ def merge_fixed_links(urdf_text: str, keep=KEEP_LINKS) -> str:
         up = j.find("parent").get("link")
         into, T_up = frames[up]
         j.find("parent").set("link", into)
-        _set_origin(j, T_up @ _origin(j))
+        _set_origin(j, T_up @ urdf_origin(j))
         root.append(j)
     return ET.tostring(root, encoding="unicode")
 
