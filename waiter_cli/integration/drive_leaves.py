@@ -109,18 +109,23 @@ def carried(t: Trial) -> tuple[str, ...]:
     return ("tray", *cup_names(t.sim))
 
 
+def tray_half(t: Trial) -> tuple[float, float]:
+    """The carried tray's outline as half sizes (along its handles, across them), as the
+    carry's box, the people checks' circles and the turn check take it."""
+    return abs(t.sim.tray_model.handles.plus_x[0]), t.p.carry.tray_half_width_m
+
+
 def tray_circles(t: Trial, tray_in_base) -> np.ndarray:
     """Circles (x, y, r; base frame) covering the held tray's outline (``start_carry``'s box)
     where the robot believes it holds it: two along its long axis."""
-    hx, hy = abs(t.sim.tray_model.handles.plus_x[0]), t.p.carry.tray_half_width_m
+    hx, hy = tray_half(t)
     T = np.asarray(tray_in_base, float)
     centres = (T[:2, :2] @ np.array([[-hx / 2, hx / 2], [0.0, 0.0]])).T + T[:2, 3]
     return np.column_stack([centres, np.full(2, np.hypot(hx / 2, hy))])
 
 
 def start_carry(t: Trial, skip=()) -> CarryMonitor:
-    hx = abs(t.sim.tray_model.handles.plus_x[0])
-    hy = t.p.carry.tray_half_width_m
+    hx, hy = tray_half(t)
     box = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
     from .geometry import outline
     pts = outline(box, (0.0, 0.0, 0.0))
@@ -184,8 +189,8 @@ class MoveBack(SkillLeaf):
 def _tray_reach(t: Trial, held) -> float:
     """How far the held tray's farthest corner is from the base centre (plan view)."""
     x, y = abs(float(held.tray_in_base[0, 3])), abs(float(held.tray_in_base[1, 3]))
-    hx = abs(t.sim.tray_model.handles.plus_x[0])
-    return float(np.hypot(x + t.p.carry.tray_half_width_m, y + hx))
+    hx, hy = tray_half(t)
+    return float(np.hypot(x + hy, y + hx))
 
 
 class GoToTable(SkillLeaf):

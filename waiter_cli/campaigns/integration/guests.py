@@ -33,13 +33,13 @@ def add_guests(trial):
 
 
 def guest_metrics(crowd, trial) -> dict:
+    from types import SimpleNamespace
+
     from waiter_cli.campaigns.navigation.crowd import guest_metrics as nav_metrics
 
-    class _Drives:  # the drives' people figures, summed by drive_leaves._navigate
-        waits = trial.metrics.get("waits", 0)
-        people_tracks = trial.metrics.get("people_tracked", 0)
-
-    return nav_metrics(crowd, _Drives, None)
+    drives = SimpleNamespace(waits=trial.metrics.get("waits", 0),  # summed over the drives by drive_leaves._navigate
+                             people_tracks=trial.metrics.get("people_tracked", 0))
+    return nav_metrics(crowd, drives, None)
 
 
 def guest_artifacts(crowd, trial) -> dict:
